@@ -21,7 +21,8 @@ from typing import Any, get_args, get_origin
 
 import yaml
 
-from evosub.spec import SpecError, format_key, loads, to_plain
+from evosub.errors import SpecError, format_key
+from evosub.spec import loads, to_plain
 
 _INDEX = re.compile(r"\[(\d+)\]")
 

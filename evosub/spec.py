@@ -19,65 +19,14 @@ import dataclasses
 import types
 import typing
 from collections.abc import Mapping
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal, TypeVar, get_args, get_origin
 
 import yaml
 
+from evosub.errors import KeyPath, Source, SpecError, SpecValueError
+
 T = TypeVar("T")
-KeyPath = tuple[str | int, ...]
-
-
-class SpecError(Exception):
-    """A bad input file: printed as ``FILE:LINE: key.path: message``."""
-
-    def __init__(self, file: str, line: int, key: KeyPath | str, message: str) -> None:
-        self.file = file
-        self.line = line
-        self.key = key if isinstance(key, str) else format_key(key)
-        self.message = message
-        super().__init__(str(self))
-
-    def __str__(self) -> str:
-        key = f" {self.key}:" if self.key else ""
-        return f"{self.file}:{self.line}:{key} {self.message}"
-
-
-class SpecValueError(ValueError):
-    """Raised by a spec dataclass's ``__post_init__`` to reject one field's value."""
-
-    def __init__(self, field_name: str, message: str) -> None:
-        self.field_name = field_name
-        super().__init__(message)
-
-
-def format_key(path: KeyPath) -> str:
-    """``("robots", 0, "pose")`` → ``robots[0].pose``."""
-    out = ""
-    for part in path:
-        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else part)
-    return out
-
-
-@dataclass(frozen=True)
-class Source:
-    """Where a parsed spec came from: the file and the line of every key path."""
-
-    file: str
-    lines: Mapping[KeyPath, int] = field(default_factory=dict)
-
-    def line(self, path: KeyPath) -> int:
-        """The line of ``path``, or of its nearest ancestor the file spelled out."""
-        for end in range(len(path), -1, -1):
-            if path[:end] in self.lines:
-                return self.lines[path[:end]]
-        return 1
-
-    def error(self, path: KeyPath, message: str) -> SpecError:
-        """A :class:`SpecError` pointing at ``path`` in this file."""
-        return SpecError(self.file, self.line(path), path, message)
-
 
 def _constructor() -> yaml.constructor.SafeConstructor:
     return yaml.constructor.SafeConstructor()

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from evosub.spec import SpecValueError
+from evosub.errors import SpecValueError
 
 
 def _positive(name: str, value: float) -> None:

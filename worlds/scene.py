@@ -13,8 +13,8 @@ from typing import Literal
 
 import numpy as np
 
+from evosub.errors import Source, SpecError, SpecValueError
 from evosub.robots.model import CameraSpec, GripperSpec, RobotModel
-from evosub.spec import Source, SpecError, SpecValueError
 
 Vec2 = tuple[float, float]
 Vec3 = tuple[float, float, float]

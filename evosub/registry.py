@@ -1,0 +1,99 @@
+"""Named, read-only registries of stock parts, with user extensions by class path.
+
+Modules, generators, tasks, selections, variation operators, aggregations,
+optimisers and engines are all found by name in a :class:`Registry`. A name the
+registry does not hold may be a user extension written ``"package.module:Name"``;
+anything else is an :class:`UnknownNameError` error that lists the known names and
+suggests the closest one. This is a stdlib-only leaf so every folder can use it.
+"""
+
+from __future__ import annotations
+
+import difflib
+import importlib
+from collections.abc import Iterator, Mapping
+from types import MappingProxyType
+from typing import Any, Generic, TypeVar
+
+T = TypeVar("T")
+
+
+class UnknownNameError(LookupError):
+    """A name no registry entry has; the message lists the known names."""
+
+    def __init__(self, kind: str, name: str, known: list[str]) -> None:
+        self.kind = kind
+        self.name = name
+        self.known = known
+        close = difflib.get_close_matches(name, known, n=1)
+        hint = f"did you mean {close[0]!r}? " if close else ""
+        listed = ", ".join(known)
+        super().__init__(
+            f"unknown {kind} {name!r} ({hint}expected one of: {listed}, or 'package.module:Name')"
+        )
+
+    def __str__(self) -> str:
+        return str(self.args[0])
+
+
+class Registry(Mapping[str, T], Generic[T]):
+    """A read-only mapping from names to stock entries of one kind.
+
+    Args:
+        kind: what the entries are ("module", "task" …), used in messages.
+        entries: the stock entries by name.
+        base: when given, a user class found by class path must subclass it.
+    """
+
+    def __init__(self, kind: str, entries: Mapping[str, T], base: type | None = None) -> None:
+        self.kind = kind
+        self.base = base
+        self._entries: Mapping[str, T] = MappingProxyType(dict(entries))
+
+    def __getitem__(self, name: str) -> T:
+        return self._entries[name]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._entries)
+
+    def __len__(self) -> int:
+        return len(self._entries)
+
+    def __repr__(self) -> str:
+        return f"Registry({self.kind!r}, {sorted(self._entries)})"
+
+    def resolve(self, name: str) -> T:
+        """The entry called ``name``, or the user object at ``"package.module:Name"``.
+
+        Raises:
+            UnknownNameError: neither a registered name nor a class path.
+            ImportError: the class path does not import, or names nothing there.
+            TypeError: the object found is not a subclass of ``base``.
+        """
+        if name in self._entries:
+            return self._entries[name]
+        module_name, colon, qualname = name.partition(":")
+        if not colon or not module_name or not qualname:
+            raise UnknownNameError(self.kind, name, sorted(self._entries))
+        obj: Any = importlib.import_module(module_name)
+        for part in qualname.split("."):
+            try:
+                obj = getattr(obj, part)
+            except AttributeError:
+                raise ImportError(
+                    f"module {module_name!r} has no {qualname!r} ({self.kind} {name!r})"
+                ) from None
+        if self.base is not None and not (isinstance(obj, type) and issubclass(obj, self.base)):
+            raise TypeError(f"{name!r} is not a {self.base.__name__} ({self.kind})")
+        return obj  # type: ignore[no-any-return]
+
+    def name_of(self, entry: object) -> str:
+        """The registered name of ``entry``, else its ``"package.module:Name"`` path."""
+        for name, value in self._entries.items():
+            if value is entry:
+                return name
+        module = getattr(entry, "__module__", None)
+        qualname = getattr(entry, "__qualname__", None)
+        if module is None or qualname is None:
+            raise TypeError(f"{entry!r} is neither a registered {self.kind} nor importable")
+        return f"{module}:{qualname}"
