@@ -30,7 +30,7 @@ test: install
 	$(BIN)/python -m pytest -q -n 2
 
 bench: install
-	$(BIN)/python -m evosub.bench
+	$(BIN)/python benchmarks/bench.py
 
 reference: install
 	$(BIN)/python -m pytest -q -m slow tests/reference -s

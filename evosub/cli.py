@@ -2,7 +2,11 @@
 
 Every command that reads a user's file turns a bad one into a single line —
 ``FILE:LINE: key.path: what is wrong (expected …)`` — on stderr and exit
-status 2, never a traceback (DESIGN §4).
+status 2, never a traceback.
+
+Each command's handler imports what it needs when it runs (the only imports inside functions
+in the package): ``evosub --help`` or ``evosub validate`` must not pay for loading pybullet and
+matplotlib, and a command that never touches the simulator must not print pybullet's banner.
 """
 
 from __future__ import annotations
@@ -11,25 +15,24 @@ import argparse
 import logging
 import sys
 from collections.abc import Callable
-from pathlib import Path
 
 import numpy as np
 
-from evosub.spec import SpecError
+from evosub.errors import SpecError
 
 EXIT_BAD_INPUT = 2
 
 
 def _validate(args: argparse.Namespace) -> int:
-    from evosub.validate import validate_file
+    from evosub.commands.validate import validate_file
 
-    kind = validate_file(Path(args.file))
+    kind = validate_file(args.file)
     print(f"ok ({kind})")
     return 0
 
 
 def _demo(args: argparse.Namespace) -> int:
-    from evosub.demo import run_demo
+    from evosub.commands.demo import run_demo
 
     result = run_demo(
         args.out, scene=args.scene, seconds=args.seconds, seed=args.seed, gif=not args.no_gif
@@ -55,9 +58,9 @@ def _epoch_index(text: str) -> int:
 
 
 def _replay(args: argparse.Namespace) -> int:
-    from evosub.cli_runs import is_run_folder, run_replay
-    from evosub.experiment import load_experiment
-    from evosub.replay import replay
+    from evosub.commands.replay import replay
+    from evosub.commands.runs import is_run_folder, run_replay
+    from evosub.spec.experiment import load_experiment
 
     if is_run_folder(args.file):
         return run_replay(args)
@@ -75,15 +78,14 @@ def _replay(args: argparse.Namespace) -> int:
 
 
 def _graph(args: argparse.Namespace) -> int:
-    from evosub.cli_runs import is_run_folder, run_graph
-    from evosub.experiment import load_experiment
-    from evosub.graphplot import graph_png
+    from evosub.commands.runs import is_run_folder, run_graph
+    from evosub.plots.graph import graph_png
+    from evosub.spec.experiment import load_experiment
 
     if is_run_folder(args.file):
         return run_graph(args)
     experiment = load_experiment(args.file)
-    with experiment.make_world(batch=1) as world:
-        controller = experiment.make_controller(world)
+    controller = experiment.make_controller()
     present, evolvable = experiment.spec.architecture.link_states()
     drives = [m.drives for m in controller.modules]
     path = graph_png(
@@ -99,8 +101,8 @@ def _graph(args: argparse.Namespace) -> int:
 
 
 def _pretrain(args: argparse.Namespace) -> int:
-    from evosub.experiment import load_experiment
-    from evosub.pretrain import pretrain
+    from evosub.commands.pretrain import pretrain
+    from evosub.spec.experiment import load_experiment
 
     experiment = load_experiment(args.file)
     try:
@@ -132,8 +134,8 @@ def _pretrain(args: argparse.Namespace) -> int:
 
 
 def _export(args: argparse.Namespace) -> int:
-    from evosub.experiment import load_experiment
-    from evosub.export import export_experiment
+    from evosub.commands.export import export_experiment
+    from evosub.spec.experiment import load_experiment
 
     path = export_experiment(load_experiment(args.file), args.output)
     print(f"wrote {path} (load it with evosub.arbitration.Controller.from_dict)")
@@ -146,12 +148,12 @@ def _parser() -> argparse.ArgumentParser:
         description="Evolved subsumption-style behaviour architectures for mobile robots.",
     )
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    from evosub.cli_runs import add_commands
+    from evosub.commands.runs import add_commands
 
     add_commands(sub)  # evolve, resume, plot
 
-    p = sub.add_parser("validate", help="check a world, architecture or experiment file")
-    p.add_argument("file", help="a YAML file")
+    p = sub.add_parser("validate", help="check an experiment, scene or robot model file")
+    p.add_argument("file", help="a YAML file, or a stock experiment, scene or robot name")
     p.set_defaults(func=_validate)
 
     p = sub.add_parser("replay", help="run an architecture (or a run's champion) and record it")

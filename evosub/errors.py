@@ -22,7 +22,11 @@ def format_key(path: KeyPath) -> str:
 
 
 class SpecError(Exception):
-    """A bad input file: printed as ``FILE:LINE: key.path: message``."""
+    """A bad input file: printed as ``FILE:LINE: key.path: message``.
+
+    ``line`` 0 means the problem is not at a line of the file (a name given on the command
+    line, a folder): it prints as ``FILE: message``.
+    """
 
     def __init__(self, file: str, line: int, key: KeyPath | str, message: str) -> None:
         self.file = file
@@ -33,7 +37,8 @@ class SpecError(Exception):
 
     def __str__(self) -> str:
         key = f" {self.key}:" if self.key else ""
-        return f"{self.file}:{self.line}:{key} {self.message}"
+        where = f"{self.file}:{self.line}:" if self.line > 0 else f"{self.file}:"
+        return f"{where}{key} {self.message}"
 
 
 class SpecValueError(ValueError):

@@ -1,7 +1,9 @@
 """Writes that matter are atomic: temp file in the same folder, fsync, rename.
 
 A reader — or a run resumed after ``kill -9`` — sees either the old file or
-the new one, never half of either (DESIGN §4).
+the new one, never half of either. The file gets the permissions a plain
+``open()`` would give it (``mkstemp``'s 0600 corrected by the umask). This is a
+stdlib-only leaf: ``genomes`` writes its JSON through it too.
 """
 
 from __future__ import annotations
@@ -22,7 +24,7 @@ def atomic_open(path: str | Path, mode: str = "w") -> Iterator[IO]:
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; a plain open() would not
     try:
-        with os.fdopen(fd, mode) as f:
+        with os.fdopen(fd, mode, encoding=None if "b" in mode else "utf-8") as f:
             yield f
             f.flush()
             os.fsync(f.fileno())
@@ -50,7 +52,7 @@ def _fsync_dir(folder: Path) -> None:
 
 
 def write_text(path: str | Path, text: str) -> Path:
-    """Atomically write ``text`` to ``path``."""
+    """Atomically write ``text`` to ``path`` (UTF-8)."""
     with atomic_open(path, "w") as f:
         f.write(text)
     return Path(path)

@@ -18,6 +18,13 @@ from typing import Any, Generic, TypeVar
 T = TypeVar("T")
 
 
+def unknown_name_hint(name: str, known: list[str]) -> str:
+    """``"did you mean 'x'? expected one of: a, b"`` — the tail of an unknown-name message."""
+    close = difflib.get_close_matches(name, known, n=1)
+    hint = f"did you mean {close[0]!r}? " if close else ""
+    return f"{hint}expected one of: {', '.join(known)}"
+
+
 class UnknownNameError(LookupError):
     """A name no registry entry has; the message lists the known names."""
 
@@ -71,7 +78,11 @@ class Registry(Mapping[str, T], Generic[T]):
             TypeError: the object found is not a subclass of ``base``.
         """
         if name in self._entries:
-            return self._entries[name]
+            entry = self._entries[name]
+            return self._load(entry) if isinstance(entry, str) else entry
+        return self._load(name)
+
+    def _load(self, name: str) -> T:
         module_name, colon, qualname = name.partition(":")
         if not colon or not module_name or not qualname:
             raise UnknownNameError(self.kind, name, sorted(self._entries))
@@ -89,11 +100,12 @@ class Registry(Mapping[str, T], Generic[T]):
 
     def name_of(self, entry: object) -> str:
         """The registered name of ``entry``, else its ``"package.module:Name"`` path."""
-        for name, value in self._entries.items():
-            if value is entry:
-                return name
         module = getattr(entry, "__module__", None)
         qualname = getattr(entry, "__qualname__", None)
+        path = f"{module}:{qualname}"
+        for name, value in self._entries.items():
+            if value is entry or value == path:
+                return name
         if module is None or qualname is None:
             raise TypeError(f"{entry!r} is neither a registered {self.kind} nor importable")
-        return f"{module}:{qualname}"
+        return path

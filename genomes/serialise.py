@@ -1,7 +1,7 @@
 """JSON serialisation of one genome (its layout plus one row of genes).
 
 Why JSON and not pickle: champions must be readable by other tools and by future versions of the
-framework, and loading a file must never execute code (DESIGN.md §4). Bits are written as a
+framework, and loading a file must never execute code. Bits are written as a
 "0101…" string per segment so a human can read them; reals as base64 of their little-endian
 float64 bytes, so the round trip is bit-identical (a decimal repr would be too, but base64 cannot be
 broken by a JSON library that reformats floats).
@@ -13,12 +13,13 @@ import base64
 import binascii
 import json
 import os
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from evosub.files import write_text
 
 from .layout import GenomeLayout
 from .segments import GenomeError
@@ -181,20 +182,8 @@ def save_genome(
     genes: np.ndarray,
     metadata: dict[str, Any] | None = None,
 ) -> Path:
-    """Write one genome as JSON atomically (temp file, fsync, ``os.replace``; DESIGN.md §4)."""
-    path = Path(path)
-    text = dumps_genome(layout, genes, metadata)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+    """Write one genome as JSON atomically (:func:`evosub.files.write_text`)."""
+    return write_text(path, dumps_genome(layout, genes, metadata))
 
 
 def load_genome(

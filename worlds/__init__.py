@@ -1,7 +1,12 @@
-"""Worlds: scenes declared in YAML, built into batched pybullet clients.
+"""Worlds: the World protocol and its engines, scenes, zones, tasks and the episode runner.
 
-The names below are imported on first use, so that the numpy-only parts of
-this package (``zones``, ``tasks``, ``pole``) can be used without pybullet.
+A world is anything that implements :class:`~evosub.worlds.protocol.World`: the pybullet
+engine (:class:`~evosub.worlds.bullet.BulletWorld`) for scenes, and the numpy cart-pole
+(:class:`~evosub.worlds.pole.PoleWorld`). :func:`~evosub.worlds.engines.make_world` builds one
+from a spec; reading a scene *file* is the spec layer's job (``evosub.load_world``).
+
+The names below are imported on first use, so that the numpy-only parts of this package
+(``zones``, ``tasks``, ``pole``, ``episode``) load without pybullet.
 """
 
 from __future__ import annotations
@@ -10,12 +15,13 @@ import importlib
 from typing import Any
 
 _LAZY = {
+    "World": "evosub.worlds.protocol",
     "SceneSpec": "evosub.worlds.scene",
-    "World": "evosub.worlds.world",
-    "load_world": "evosub.worlds.world",
-    "load_scene": "evosub.worlds.loader",
-    "scene_path": "evosub.worlds.loader",
-    "stock_scenes": "evosub.worlds.loader",
+    "BulletWorld": "evosub.worlds.bullet",
+    "PoleWorld": "evosub.worlds.pole",
+    "ENGINES": "evosub.worlds.engines",
+    "interface": "evosub.worlds.engines",
+    "make_world": "evosub.worlds.engines",
 }
 
 __all__ = sorted(_LAZY)

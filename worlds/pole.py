@@ -29,9 +29,8 @@ pole with velocities).
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
-from typing import Any
 
 import numpy as np
 
@@ -55,6 +54,8 @@ class PoleConfig:
         track: Half-length of the track (m).
         fail_angle_deg: Largest pole angle before failure.
         initial_angle_deg: Long pole's starting angle.
+        initial_angle_spread_deg: Half-width of a uniform spread of that angle drawn from
+            each episode's seed (0: the classic fixed start).
         max_steps: Actions after which an episode counts as balanced.
     """
 
@@ -72,6 +73,7 @@ class PoleConfig:
     track: float = 2.4
     fail_angle_deg: float = 36.0
     initial_angle_deg: float = 4.5
+    initial_angle_spread_deg: float = 0.0
     max_steps: int = 100_000
 
     @property
@@ -176,52 +178,105 @@ class PoleBalancing:
         return self.observe()
 
 
-Policy = Callable[[np.ndarray], np.ndarray]
+class PoleWorld:
+    """The cart-pole as a :class:`~evosub.worlds.protocol.World`: channel ``pole``, actuator
+    ``force``.
 
-
-def balance(
-    config: PoleConfig,
-    policy: Policy,
-    batch: int,
-    max_steps: int | None = None,
-    initial: np.ndarray | None = None,
-) -> np.ndarray:
-    """Steps each of ``batch`` carts stays up under ``policy(obs (P, k)) -> actions (P,)``.
-
-    The policy is called for the whole batch every step (failed entries too, their actions
-    ignored), so a stateful controller steps in lockstep and stays batch-invariant. Stops when
-    every cart has failed or after ``max_steps`` (default ``config.max_steps``) actions.
+    One "robot" per entry: the reading is ``(P, 1, n_obs)`` (the scaled observation), the
+    command ``{"force": (P, 1, 1)}`` in [−1, 1] × ``config.force``. An entry's start depends on
+    its seed alone (the long pole's angle, when ``initial_angle_spread_deg`` > 0), so the cart
+    follows the World contract every engine follows. A failed cart freezes; ``events()`` says
+    whether it has failed and how many actions it stayed up — all a balance task needs.
     """
-    task = PoleBalancing(config)
-    obs = task.reset(batch, initial)
-    limit = config.max_steps if max_steps is None else int(max_steps)
-    for _ in range(limit):
-        if task.failed.all():
-            break
-        obs = task.step(policy(obs))
-    return task.steps.copy()
 
+    def __init__(self, config: PoleConfig, batch: int = 1) -> None:
+        if batch < 1:
+            raise ValueError(f"batch must be >= 1, got {batch}")
+        self.config = config
+        self.batch = batch
+        self.n_robots = 1
+        self.channels: dict[str, int] = {"pole": config.n_obs}
+        self.actuators: tuple[str, ...] = ("force",)
+        self.steps = 0
+        self._cart = PoleBalancing(config)
+        self._cart.reset(batch, self.initial_states([0] * batch))
+        self._obs = self._cart.observe()
 
-def evaluate_generator(
-    config: PoleConfig,
-    generator: Any,
-    params: np.ndarray,
-    max_steps: int | None = None,
-    channel: str = "pole",
-    output: str = "force",
-) -> np.ndarray:
-    """Steps balanced by each row of ``params`` installed in a behaviour generator.
+    def initial_states(self, seeds: Sequence[int | np.random.SeedSequence]) -> np.ndarray:
+        """Start states ``(P, 2 + 2·poles)``: at rest, the long pole at its (spread) angle."""
+        n = self.config.n_poles
+        out = np.zeros((len(seeds), 2 + 2 * n))
+        angle = np.full(len(seeds), self.config.initial_angle_deg)
+        spread = self.config.initial_angle_spread_deg
+        if spread > 0:
+            angle += [np.random.default_rng(s).uniform(-spread, spread) for s in seeds]
+        out[:, 2] = np.radians(angle)
+        return out
 
-    The generator (duck-typed: ``set_params``, ``reset``, ``__call__`` as in
-    :mod:`evosub.behaviours`) reads the observation as channel ``channel`` and its signal
-    ``output`` is the action — e.g. an ``ESPGenerator`` with one continuous head ``force``.
-    """
-    p = np.atleast_2d(params)
-    generator.set_params(p)
-    generator.reset(p.shape[0], scope="epoch")
-    control = np.ones(p.shape[0], dtype=bool)
+    def reset(
+        self, seeds: Sequence[int | np.random.SeedSequence], mask: np.ndarray | None = None
+    ) -> dict[str, np.ndarray]:
+        """Start the carts of every entry (or of ``mask``) from their seeds."""
+        if len(seeds) != self.batch:
+            raise ValueError(
+                f"reset needs {self.batch} seeds (one per batch entry), got {len(seeds)}"
+            )
+        todo = np.ones(self.batch, dtype=bool) if mask is None else np.asarray(mask, dtype=bool)
+        fresh = PoleBalancing(self.config)
+        fresh.reset(int(todo.sum()), self.initial_states([s for s, t in zip(seeds, todo) if t]))
+        cart = self._cart
+        cart.state, cart.steps, cart.failed = (
+            cart.state.copy(),
+            cart.steps.copy(),
+            cart.failed.copy(),
+        )
+        cart.state[todo], cart.steps[todo], cart.failed[todo] = (
+            fresh.state,
+            fresh.steps,
+            fresh.failed,
+        )
+        if todo.all():
+            self.steps = 0
+        self._obs = cart.observe()
+        return self.observations()
 
-    def policy(obs: np.ndarray) -> np.ndarray:
-        return generator({channel: obs}, control).signals[output][:, 0]
+    def step(self, commands: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
+        """Push every cart still up by ``commands["force"]`` ``(P, 1, 1)`` for one action."""
+        unknown = set(commands) - set(self.actuators)
+        if unknown:
+            raise KeyError(f"unknown actuator(s) {sorted(unknown)} (this world has: force)")
+        force = np.asarray(commands["force"], dtype=float)
+        if force.shape != (self.batch, 1, 1):
+            raise ValueError(f"force must be {(self.batch, 1, 1)}, got {force.shape}")
+        if not np.isfinite(force).all():
+            force = np.nan_to_num(force, nan=0.0, posinf=1.0, neginf=-1.0)
+        self._obs = self._cart.step(force[:, 0, 0])
+        self.steps += 1
+        return self.observations()
 
-    return balance(config, policy, p.shape[0], max_steps)
+    def observations(self) -> dict[str, np.ndarray]:
+        """``{"pole": (P, 1, n_obs)}`` (a copy)."""
+        return {"pole": self._obs[:, None, :].copy()}
+
+    def poses(self) -> np.ndarray:
+        """``(P, 1, 3)``: the cart's position, 0, and the long pole's angle (radians)."""
+        out = np.zeros((self.batch, 1, 3))
+        out[:, 0, 0] = self._cart.state[:, 0]
+        out[:, 0, 2] = self._cart.state[:, 2]
+        return out
+
+    def events(self) -> dict[str, np.ndarray]:
+        """``failed`` (a pole fell or the cart left the track) and ``balanced`` (actions up)."""
+        return {
+            "failed": self._cart.failed[:, None].copy(),
+            "balanced": self._cart.steps[:, None].copy(),
+        }
+
+    def close(self) -> None:
+        """Nothing to release: the carts are numpy arrays."""
+
+    def __enter__(self) -> PoleWorld:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()

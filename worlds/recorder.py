@@ -4,7 +4,7 @@ The recorder keeps, per control step, the pose, every sensor channel, the
 commands, the world's events and any extra labels a caller adds (the winning
 module of each actuator, say), and can grab top-down frames with pybullet's
 tiny renderer. It writes the CSV itself; plots and GIFs are drawn by the glue
-(``evosub.plots``), which owns matplotlib and imageio.
+(``evosub.plots.trajectory``), which owns matplotlib and imageio.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ from collections.abc import Mapping
 import numpy as np
 import pybullet as pb
 
-from evosub.worlds.world import World
+from evosub.worlds.protocol import World
 
 
 def view_bounds(world: World, margin: float = 0.03) -> tuple[float, float, float, float]:

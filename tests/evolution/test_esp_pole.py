@@ -12,11 +12,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from pole_helpers import evaluate_generator
 
 from evosub.behaviours.gen_esp import ESPGenerator
 from evosub.evolution import ESP, GeneticAlgorithm
 from evosub.genomes import GenomeLayout, Segment
-from evosub.worlds.pole import PoleConfig, evaluate_generator, single_pole
+from evosub.worlds.pole import PoleConfig, single_pole
 
 BUDGET = 3_000
 STEPS = 1_000

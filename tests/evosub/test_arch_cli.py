@@ -48,13 +48,12 @@ def test_graph_draws_the_inhibition_graph(tmp_path, capsys):
 
 
 def test_export_round_trips_and_steps_like_the_original(tmp_path):
-    from evosub.experiment import load_experiment
+    from evosub.spec.experiment import load_experiment
 
     path = tmp_path / "controller.json"
     assert main(["export", "recharge", "-o", str(path)]) == 0
     experiment = load_experiment("recharge")
-    with experiment.make_world(1) as world:
-        original = experiment.make_controller(world)
+    original = experiment.make_controller()
     loaded = Controller.from_dict(json.loads(path.read_text()))
     rng = np.random.default_rng(4)
     for ctl in (original, loaded):

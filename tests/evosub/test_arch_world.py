@@ -4,19 +4,19 @@ from __future__ import annotations
 
 import numpy as np
 
+from evosub import load_world
 from evosub.arbitration import Controller
 from evosub.behaviours import build_module
-from evosub.episode import run_episode
-from evosub.experiment import load_experiment
-from evosub.pretrain import pretrain
-from evosub.worlds import load_world
+from evosub.commands.episode import run_episode
+from evosub.commands.pretrain import pretrain
+from evosub.spec.experiment import load_experiment
 
 
 def test_recharge_keeps_the_battery_from_running_out_over_three_battery_lives():
     experiment = load_experiment("recharge")
     batch, steps = 8, 300  # 150 s of 0.5 s actions; a battery lasts 40-60 s
     with experiment.make_world(batch) as world:
-        controller = experiment.make_controller(world)
+        controller = experiment.make_controller()
         lowest, previous = np.ones(batch), np.ones(batch)
         recharged = np.zeros(batch, dtype=bool)
 
@@ -67,7 +67,7 @@ def test_the_hand_set_collect_architecture_collects_objects():
     experiment = load_experiment("collect")
     batch = 4
     with experiment.make_world(batch) as world:
-        controller = experiment.make_controller(world)
+        controller = experiment.make_controller()
         grasps = np.zeros(batch)
 
         def watch(t: int, obs: dict, commands: dict) -> None:
@@ -83,7 +83,7 @@ def late_identify_indicator(path) -> float:
     """identify's performance indicator, averaged over the second half of 1500 steps."""
     experiment = load_experiment(path)
     with experiment.make_world(8) as world:
-        controller = experiment.make_controller(world)
+        controller = experiment.make_controller()
         learner = controller.modules[2].generator
         indicator = []
 

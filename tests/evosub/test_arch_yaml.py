@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from evosub.cli import main
-from evosub.experiment import stock_experiments
+from evosub.spec.experiment import stock_experiments
 
 GOOD = """
 name: tiny
@@ -66,7 +66,7 @@ CASES = {
         GOOD.replace("world: recharge", "world: recharg"),
         2,
         "world",
-        "no such scene",
+        "no stock scene",
     ),
     "unknown key": (
         GOOD.replace("name: tiny", "name: tiny\nauthor: me"),
@@ -101,6 +101,6 @@ def test_a_good_architecture_validates(scene_file, capsys):
 
 @pytest.mark.parametrize("name", stock_experiments())
 def test_shipped_experiments_validate(name, capsys):
-    from evosub.experiment import experiment_path
+    from evosub.spec.experiment import experiment_path
 
     assert main(["validate", str(experiment_path(name))]) == 0

@@ -86,5 +86,7 @@ def test_pole_run_stops_at_the_target_and_reports_its_evaluation(tmp_path, capsy
     assert metrics(outs[0]) == metrics(outs[1])
     capsys.readouterr()
     assert main(["replay", str(outs[0])]) == 0
-    assert "balanced 150 of 150 steps" in capsys.readouterr().out
-    assert main(["graph", str(outs[0])]) == 2
+    assert "scores 150.0000 (double_pole, 150 steps at most)" in capsys.readouterr().out
+    assert main(["graph", str(outs[0])]) == 0  # a pole run's graph: one module, no links
+    assert (outs[0] / "graph.png").stat().st_size > 0
+    assert main(["validate", str(outs[0] / "spec.yaml")]) == 0

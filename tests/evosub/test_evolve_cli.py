@@ -12,9 +12,9 @@ from run_folder import champion, metrics
 
 from evosub.arbitration import Controller
 from evosub.cli import main
-from evosub.experiment import experiment_path
 from evosub.genomes import load_genome
-from evosub.runs import METRICS_COLUMNS
+from evosub.run.folder import METRICS_COLUMNS
+from evosub.spec.experiment import experiment_path
 
 TINY = ["--population", "4", "--set", "episode.steps=20", "--set", "evolution.trials=1"]
 
@@ -154,7 +154,8 @@ def test_bad_input_is_one_line_and_exit_status_two(tmp_path, capsys):
     assert line.startswith(f"{bad}:") and "evolutoin: unknown key" in line
 
     assert main(["evolve", "collect", "--out", str(tmp_path / "b"), "--stage", "nope"]) == 2
-    assert "unknown stage 'nope' (stages: recharge, collect)" in _error_line(capsys)
+    line = _error_line(capsys)  # a command-line name: no file line to blame
+    assert line == "--stage: 'nope' is not a stage of collect.yaml (expected one of: recharge, collect)"
 
     assert main(["evolve", "recharge", "--out", str(tmp_path / "c"),
                  "--set", "evolution.populaton=3"]) == 2

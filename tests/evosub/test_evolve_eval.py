@@ -8,32 +8,21 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from evosub.episode import run_episode
-from evosub.evaluate import (
-    Chunk,
-    ChunkEvaluator,
-    EvalSetup,
-    Evaluator,
-    InProcessBackend,
-    ProcessPoolBackend,
-    episode_seed,
-    install,
-    stage_controller,
-)
-from evosub.evolve import genome_maps
-from evosub.experiment import load_experiment
+from evosub.commands.episode import run_episode
+from evosub.run.backends import InProcessBackend, ProcessPoolBackend
+from evosub.run.evaluate import Chunk, ChunkEvaluator, Evaluator
+from evosub.run.setup import EvalSetup, episode_seed, install, stage_setup
+from evosub.spec.experiment import load_experiment
+from evosub.worlds.bullet import BulletWorld
 from evosub.worlds.tasks import arena_bounds, make_task
-from evosub.worlds.world import World
 
 STEPS = 25
 
 
 def _setup(name: str, stage: int = 0, trials: int = 2, batch: int = 40) -> EvalSetup:
     e = load_experiment(name)
-    spec = e.spec
-    gmap = genome_maps(spec)[stage]
-    return EvalSetup(spec.architecture, e.source, e.stage_scenes[stage], gmap,
-                     spec.stages[stage].task, STEPS, trials, 7, batch)
+    setup = stage_setup(e, stage, trials=trials, batch=batch)
+    return replace(setup, run_seed=7).with_steps(STEPS)
 
 
 @pytest.fixture(scope="module")
@@ -99,10 +88,10 @@ def test_evaluator_fitness_equals_the_fitness_of_a_replayed_episode():
     finally:
         ev.close()
     task = make_task(setup.task.name, setup.task.params, life=STEPS)
-    with World(setup.scene, 1) as world:
-        ctl = stage_controller(setup, world)
+    with BulletWorld(setup.world, 1) as world:
+        ctl = setup.controller()
         install(ctl, setup.gmap, genes)
-        task.reset(1, arena_bounds(setup.scene.arena.segments()))
+        task.reset(1, arena_bounds(setup.world.arena.segments()))
 
         def on_step(t, obs, commands):
             events = {k: v[:, 0] for k, v in world.events().items()}
@@ -119,7 +108,7 @@ def test_a_failing_evaluation_scores_nan_and_is_logged(recharge_setup, caplog):
     evaluator = Evaluator(InProcessBackend())
     evaluator.configure(bad)  # collect needs a gripper world: its events lack "holding"
     try:
-        with caplog.at_level(logging.ERROR, logger="evosub.evaluate"):
+        with caplog.at_level(logging.ERROR, logger="evosub.run.evaluate"):
             raw = evaluator.evaluate(_genes(bad, 2), generation=0)
     finally:
         evaluator.close()

@@ -7,10 +7,10 @@ from dataclasses import replace
 import numpy as np
 
 from evosub.evolution import GeneticAlgorithm
-from evosub.evolve_spec import GenomeSpec
-from evosub.experiment import load_experiment
-from evosub.genome_map import stage_maps
 from evosub.genomes import extend_population
+from evosub.run.genome_map import stage_maps
+from evosub.spec.evolution import GenomeSpec
+from evosub.spec.experiment import load_experiment
 
 
 def _collect_maps(links="all"):

@@ -6,10 +6,10 @@ import textwrap
 
 import pytest
 
-from evosub.cli_runs import prepare_experiment
-from evosub.experiment import ExperimentSpec, load_experiment
-from evosub.overrides import OverrideError, with_overrides
-from evosub.spec import SpecError, dump, load, loads
+from evosub.commands.runs import prepare_experiment
+from evosub.spec.experiment import ExperimentSpec, load_experiment
+from evosub.spec.overrides import OverrideError, load_with_overrides
+from evosub.spec.reader import SpecError, dump, loads
 
 BASE = """\
 name: tiny
@@ -54,7 +54,7 @@ def test_defaults_resolve_to_one_stage_of_every_module(tmp_path):
          "evolution.mutations: mutation #0 (bit_flip): unknown parameter(s) ['sigma']"),
         ("evolution:\n  genome: {encoding: gray, bits: 40}\n", 8, "evolution.genome.bits: must be"),
         ("stages:\n  - {name: a, modules: [wander, avoid], world: nowhere}\n", 8,
-         "stages[0].world: no such scene"),
+         "stages[0].world: no stock scene"),
     ],
 )
 def test_bad_sections_are_reported_at_their_line(tmp_path, extra, line, message):
@@ -68,19 +68,25 @@ def test_bad_sections_are_reported_at_their_line(tmp_path, extra, line, message)
 def test_overrides_pick_list_items_by_index_or_name_and_reach_free_form_mappings(tmp_path):
     path = _write(tmp_path, "stages:\n  - {name: a, modules: [wander]}\n"
                             "  - {name: b, modules: [avoid]}\n")
-    spec, _ = load(ExperimentSpec, path)
-    spec, _ = with_overrides(spec, [
+    spec, _ = load_with_overrides(ExperimentSpec, path, [
         "stages.b.generations=3", "stages[0].start=population",
         "evolution.selection=tournament", "evolution.selection_params.size=3",
         "architecture.modules.wander.config={speed: 0.5}",
-    ], path)
+    ])
     assert spec.stages[1].generations == 3 and spec.stages[0].start == "population"
     assert spec.evolution.selection_params == {"size": 3}
     assert spec.architecture.modules[0].config == {"speed": 0.5}
     with pytest.raises(OverrideError, match="has no item 'c'"):
-        with_overrides(spec, ["stages.c.generations=3"], path)
+        load_with_overrides(ExperimentSpec, path, ["stages.c.generations=3"])
     with pytest.raises(OverrideError, match=r"evolution.generations: expected an integer"):
-        with_overrides(spec, ["evolution.generations=many"], path)
+        load_with_overrides(ExperimentSpec, path, ["evolution.generations=many"])
+
+    # a key the user did not override keeps its own line when it is the one that is wrong
+    bad = _write(tmp_path, "evolution: {population: 0}\n")
+    with pytest.raises(SpecError) as info:
+        load_with_overrides(ExperimentSpec, bad, ["evolution.generations=3"])
+    assert str(info.value).startswith(f"{bad}:") and "population" in str(info.value)
+    assert not isinstance(info.value, OverrideError)
 
 
 def test_command_line_budget_applies_to_every_stage_and_stage_cuts_the_list():
@@ -90,4 +96,4 @@ def test_command_line_budget_applies_to_every_stage_and_stage_cuts_the_list():
     assert (spec.evolution.population, spec.evolution.seed) == (6, 9)
     first = prepare_experiment("collect", stage="recharge")
     assert [s.name for s in first.spec.stages] == ["recharge"]
-    assert len(first.stage_scenes) == 1 and first.stage_scenes[0].name == "recharge"
+    assert len(first.stage_worlds) == 1 and first.stage_worlds[0].name == "recharge"

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from evosub.experiment import load_experiment
 from evosub.robots.model import BatterySpec
+from evosub.spec.experiment import load_experiment
 from evosub.worlds.tasks import (
     CollectTask,
     PhiTask,

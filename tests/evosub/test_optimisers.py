@@ -10,9 +10,10 @@ import numpy as np
 import pytest
 
 from evosub.cli import main
-from evosub.evolve import _make_ga, genome_maps
-from evosub.experiment import load_experiment
-from evosub.optimisers import ESPOptimiser
+from evosub.run.esp import ESPOptimiser
+from evosub.run.optimisers import make_optimiser
+from evosub.run.setup import genome_maps
+from evosub.spec.experiment import load_experiment
 
 ESP_MODULE = """\
     - type: module
@@ -38,7 +39,7 @@ def write(tmp_path, modules: str = ESP_MODULE, evolution: str = "", extra: str =
 def optimiser(path) -> tuple[ESPOptimiser, object]:
     experiment = load_experiment(path)
     gmap = genome_maps(experiment.spec)[0]
-    opt = _make_ga(experiment, gmap, 0, None)
+    opt = make_optimiser(experiment, gmap, 0, None)
     assert isinstance(opt, ESPOptimiser)
     return opt, gmap
 
@@ -156,7 +157,7 @@ def test_the_stock_esp_avoid_experiment_is_seed_000s_setting():
     esp = experiment.spec.evolution.esp
     assert (esp.population, esp.trials, esp.elitism, esp.crossover_prob, esp.mutation_rate,
             esp.outsiders) == (51, 10, 1, 0.75, 0.01, 2)
-    opt = _make_ga(experiment, genome_maps(experiment.spec)[0], 0, None)
+    opt = make_optimiser(experiment, genome_maps(experiment.spec)[0], 0, None)
     assert isinstance(opt, ESPOptimiser)
     member = opt.members[0]
     # 6 hidden neurons of 8 IR + 2 memory inputs, bias, 5 + 3 + 2 outputs; a bias chromosome

@@ -3,23 +3,24 @@
 from __future__ import annotations
 
 import csv
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from evosub import load_world
 from evosub.arbitration import Controller
 from evosub.behaviours import Module
 from evosub.behaviours.gen_ctrnn import CTRNNGenerator
 from evosub.behaviours.generators import ConstantGenerator
 from evosub.behaviours.genes import gene_ranges
 from evosub.cli import main
-from evosub.evaluate import ChunkEvaluator, EvalSetup
-from evosub.evolve import genome_maps
-from evosub.experiment import load_experiment
-from evosub.schedule import PoisonSchedule, RewardSchedule, TrialPlan, play
-from evosub.spec import SpecError
-from evosub.worlds import load_world
+from evosub.errors import SpecError
+from evosub.run.evaluate import ChunkEvaluator
+from evosub.run.setup import EvalSetup, stage_setup
+from evosub.spec.experiment import load_experiment
+from evosub.worlds.episode import PoisonSchedule, RewardSchedule, TrialPlan, play
 from evosub.worlds.tasks import RewardEndTask, RewardTimeTask
 
 LINE_REWARD = RewardSchedule(("reward_left", "reward_right"), "random", switch_after=3)
@@ -125,10 +126,8 @@ def test_reward_end_counts_trials_ended_on_the_reward_and_poison_kills():
 
 def _line_setup(tmp_path: Path, batch: int) -> EvalSetup:
     experiment = load_experiment("ctrnn_line")
-    spec = experiment.spec
-    return EvalSetup(spec.architecture, experiment.source, experiment.stage_scenes[0],
-                     genome_maps(spec)[0], spec.task, spec.episode.steps, 1, 0, batch,
-                     plan=TrialPlan((30,) * 6, 3, LINE_REWARD))
+    setup = stage_setup(experiment, 0, trials=1, batch=batch)
+    return replace(setup, run_seed=0, plan=TrialPlan((30,) * 6, 3, LINE_REWARD))
 
 
 def test_epoch_fitness_does_not_depend_on_the_batch(tmp_path):

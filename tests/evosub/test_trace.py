@@ -23,7 +23,7 @@ from evosub.behaviours.gen_ctrnn import CTRNNGenerator
 from evosub.behaviours.gen_esp import ESPGenerator
 from evosub.behaviours.gen_plastic import PlasticGenerator, hebb_delta
 from evosub.cli import main
-from evosub.traceplot import trace_png
+from evosub.plots.trace import trace_png
 
 ALWAYS_ACTIVE = "activation: {inputs: [battery], recurrent: false, params: [0, 5]}"
 

@@ -23,10 +23,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from evosub.champion import load_champion
-from evosub.cli_runs import prepare_experiment
-from evosub.evaluate import ChunkEvaluator
-from evosub.evolve import evolve
+from evosub.commands.runs import prepare_experiment
+from evosub.run.champion import load_champion
+from evosub.run.evaluate import ChunkEvaluator
+from evosub.run.evolve import evolve
 
 pytestmark = pytest.mark.slow
 
@@ -46,7 +46,7 @@ def _run(experiment_name: str, seed: int, generations: int | None) -> tuple[list
     folder = ROOT / f"{experiment_name}-seed{seed}"
     summary = evolve(experiment, folder, workers=WORKERS, force=True)
     champion = load_champion(folder)
-    epochs = champion.setup.trial_plan().epochs
+    epochs = champion.setup.plan.epochs
     evaluator = ChunkEvaluator(replace(champion.setup, batch=20))
     try:
         fresh, errors = evaluator.fitness_for_seeds(np.tile(champion.genes, (len(FRESH), 1)),

@@ -20,10 +20,11 @@ import time
 
 import numpy as np
 import pytest
+from pole_helpers import evaluate_generator
 
 from evosub.behaviours.gen_esp import ESPGenerator
 from evosub.evolution import ESP
-from evosub.worlds.pole import PoleConfig, double_pole, evaluate_generator
+from evosub.worlds.pole import PoleConfig, double_pole
 
 pytestmark = pytest.mark.slow
 

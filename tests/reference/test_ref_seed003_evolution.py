@@ -20,12 +20,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from evosub.cli_runs import prepare_experiment
-from evosub.evaluate import ChunkEvaluator, EvalSetup
-from evosub.evolve import evolve, genome_maps
+from evosub.commands.runs import prepare_experiment
 from evosub.genomes import load_genome
+from evosub.run.evaluate import ChunkEvaluator
+from evosub.run.evolve import evolve
+from evosub.run.setup import stage_setup
 from evosub.worlds.tasks import phi_ceiling_without_recharge
-from evosub.worlds.world import World
 
 pytestmark = pytest.mark.slow
 
@@ -39,10 +39,8 @@ def _rescore(experiment, folder: Path) -> np.ndarray:
     """The champion's fitness on fresh episodes: what it does, not its luckiest trial."""
     spec = experiment.spec
     stage = len(spec.stages) - 1
-    gmap = genome_maps(spec)[stage]
-    genes = load_genome(folder / "champion.genome.json", expected_layout=gmap.layout).genes
-    setup = EvalSetup(spec.architecture, experiment.source, experiment.stage_scenes[stage], gmap,
-                      spec.stages[stage].task, spec.episode.steps, 1, spec.evolution.seed, 20)
+    setup = stage_setup(experiment, stage, trials=1, batch=20)
+    genes = load_genome(folder / "champion.genome.json", expected_layout=setup.gmap.layout).genes
     evaluator = ChunkEvaluator(setup)
     try:
         fitness, errors = evaluator.fitness_for_seeds(np.tile(genes, (len(FRESH), 1)), FRESH)
@@ -73,9 +71,8 @@ def _evolve(experiment_name: str, seed: int):
 
 
 def _no_recharge_ceiling(experiment) -> float:
-    scene = experiment.stage_scenes[0]
-    with World(scene, 1) as world:
-        battery = world.models[0].battery
+    scene = experiment.stage_worlds[0]
+    battery = scene.robots[0].model.battery
     return phi_ceiling_without_recharge(battery, scene.control_dt, experiment.spec.episode.steps)
 
 

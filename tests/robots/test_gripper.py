@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from evosub.worlds.loader import load_scene
-from evosub.worlds.world import World
+from evosub.spec.scenes import load_scene
+from evosub.worlds.bullet import BulletWorld
 
 SCENE = """
 name: grip
@@ -25,12 +25,12 @@ physics_dt: 0.01
 @pytest.fixture
 def world(scene_file, request):
     scene, _, _ = load_scene(scene_file(SCENE.format(wall=getattr(request, "param", 0.025))))
-    with World(scene, 1) as w:
+    with BulletWorld(scene, 1) as w:
         w.reset([0])
         yield w
 
 
-def act(world: World, wheels, gripper, steps: int) -> dict[str, np.ndarray]:
+def act(world: BulletWorld, wheels, gripper, steps: int) -> dict[str, np.ndarray]:
     cmd = {"wheels": np.array([[wheels]], float), "gripper": np.array([[gripper]], float)}
     obs = {}
     for _ in range(steps):
@@ -38,7 +38,7 @@ def act(world: World, wheels, gripper, steps: int) -> dict[str, np.ndarray]:
     return obs
 
 
-def pick(world: World) -> None:
+def pick(world: BulletWorld) -> None:
     """Seed 003's grasp: lower the arm, back until the barrier is on, close, lift."""
     obs = act(world, [0, 0], [1, 0], 11)
     assert obs["gripper_state"][0, 0, 0] == pytest.approx(1.0) and obs["barrier"][0, 0, 0] == 0
@@ -84,7 +84,7 @@ def test_a_carried_object_still_collides(world):
 def test_barrier_sees_objects_but_not_walls(scene_file):
     text = SCENE.format(wall=0.025).replace("pose: [-0.0345, 0.0, 0]", "pose: [0.26, 0.1, 0]")
     scene, _, _ = load_scene(scene_file(text))
-    with World(scene, 1) as world:
+    with BulletWorld(scene, 1) as world:
         world.reset([0])
         obs = act(world, [0.3, 0.3], [1, 0], 30)  # arm down, pressing on the wall
         assert obs["ir"][0, 0, 2:4].min() > 0.9
@@ -96,7 +96,7 @@ def test_barrier_sees_objects_but_not_walls(scene_file):
 def test_gripper_commands_need_a_gripper(scene_file):
     text = SCENE.format(wall=0.025).replace("    gripper: {}\n", "")
     scene, _, _ = load_scene(scene_file(text))
-    with World(scene, 1) as world:
+    with BulletWorld(scene, 1) as world:
         world.reset([0])
         assert "barrier" not in world.channels
         with pytest.raises(KeyError, match="gripper"):

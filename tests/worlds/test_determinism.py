@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from evosub.worlds.world import World, load_world
+from evosub import load_world
+from evosub.worlds.bullet import BulletWorld
 
 
-def episode(world: World, seeds: list[int], steps: int = 120) -> list[tuple[np.ndarray, ...]]:
+def episode(world: BulletWorld, seeds: list[int], steps: int = 120) -> list[tuple[np.ndarray, ...]]:
     obs = world.reset(seeds)
     commands = np.random.default_rng(1234).uniform(-1, 1, (steps, 1, 1, 2))
     out = []

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from evosub.worlds import load_world
+from evosub import load_world
 
 
 def test_line_robot_keeps_its_line_and_heading_whatever_the_wheels():
@@ -32,8 +32,8 @@ def test_camera_sees_the_black_stripe_in_its_middle_sector_and_more_of_it_when_n
 
 
 def test_camera_sees_a_light_bulb(scene_file):
-    from evosub.worlds.loader import load_scene
-    from evosub.worlds.world import World
+    from evosub.spec.scenes import load_scene
+    from evosub.worlds.bullet import BulletWorld
 
     text = """
     name: bulb
@@ -45,7 +45,7 @@ def test_camera_sees_a_light_bulb(scene_file):
         camera: {pixels: 30, fov: 30, sectors: 3, bulb_radius: 0.02}
     """
     scene, _, _ = load_scene(scene_file(text))
-    with World(scene, 1) as world:
+    with BulletWorld(scene, 1) as world:
         camera = world.reset([0])["camera"][0, 0]
     assert camera[1] > camera[0] + 0.3 and camera[0] == pytest.approx(0.3, abs=1e-6)
 

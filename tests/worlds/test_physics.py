@@ -5,8 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from evosub.worlds.loader import load_scene
-from evosub.worlds.world import World, load_world
+from evosub import load_world
+from evosub.spec.scenes import load_scene
+from evosub.worlds.bullet import BulletWorld
 
 OPEN = """
 name: open
@@ -17,12 +18,12 @@ robots:
 """
 
 
-def world_from(scene_file, text: str, batch: int = 1) -> World:
+def world_from(scene_file, text: str, batch: int = 1) -> BulletWorld:
     scene, _, _ = load_scene(scene_file(text))
-    return World(scene, batch)
+    return BulletWorld(scene, batch)
 
 
-def run(world: World, wheels, steps: int) -> dict[str, np.ndarray]:
+def run(world: BulletWorld, wheels, steps: int) -> dict[str, np.ndarray]:
     cmd = np.broadcast_to(np.asarray(wheels, float), (world.batch, world.n_robots, 2))
     obs = {}
     for _ in range(steps):

@@ -7,8 +7,9 @@ import subprocess
 import sys
 
 import numpy as np
+from pole_helpers import balance
 
-from evosub.worlds.pole import PoleBalancing, balance, double_pole, single_pole
+from evosub.worlds.pole import PoleBalancing, double_pole, single_pole
 
 
 def test_unforced_pole_falls_away_from_upright_and_failure_is_counted():

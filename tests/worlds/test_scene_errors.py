@@ -5,8 +5,8 @@ from __future__ import annotations
 import pytest
 
 from evosub.cli import main
-from evosub.spec import SpecError
-from evosub.worlds.loader import load_scene
+from evosub.spec.reader import SpecError
+from evosub.spec.scenes import load_scene
 
 GOOD = """
 name: ok
@@ -64,7 +64,7 @@ CASES = {
         GOOD.replace("model: khepera", "model: roomba"),
         11,
         "robots[0].model",
-        "unknown robot model",
+        "no stock robot model",
     ),
     "bad literal": (GOOD.replace("kind: charger", "kind: lava"), 6, "zones[0].kind", "not allowed"),
     "bad yaml": (GOOD.replace("  size: [0.6, 0.5]", "  size: [0.6, 0.5"), 4, "", "invalid YAML"),
@@ -113,6 +113,6 @@ def test_physics_step_too_long_for_the_walls_is_refused(scene_file):
 
 @pytest.mark.parametrize("name", ["recharge", "collect", "corridor", "tmaze", "coverage_a"])
 def test_every_stock_scene_validates(name, capsys):
-    from evosub.worlds.loader import scene_path
+    from evosub.spec.scenes import scene_path
 
     assert main(["validate", str(scene_path(name))]) == 0

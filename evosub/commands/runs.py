@@ -1,0 +1,219 @@
+"""The run commands of the ``evosub`` CLI: ``evolve``, ``resume``, ``plot``, and ``replay`` /
+``graph`` of a run folder's champion.
+
+:mod:`evosub.cli` imports this module only when one of these commands runs, so ``evosub
+validate`` or ``--help`` never load the evolution machinery (pybullet, matplotlib). Progress
+goes to stderr (one line per generation); what was written goes to stdout.
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import sys
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+from evosub.commands.replay import replay
+from evosub.errors import SpecError
+from evosub.plots.fitness import fitness_png
+from evosub.plots.graph import graph_png
+from evosub.registry import unknown_name_hint
+from evosub.run.champion import load_champion
+from evosub.run.checks import check_runnable
+from evosub.run.evaluate import ChunkEvaluator
+from evosub.run.evolve import evolve, resume
+from evosub.run.folder import RunFolder
+from evosub.spec.experiment import Experiment, ExperimentSpec, check_experiment, experiment_path
+from evosub.spec.overrides import load_with_overrides
+from evosub.worlds.scene import SceneSpec
+
+logger = logging.getLogger("evosub")
+
+
+def prepare_experiment(
+    file: str,
+    sets: list[str] | None = None,
+    seed: int | None = None,
+    generations: int | None = None,
+    population: int | None = None,
+    stage: str | None = None,
+) -> Experiment:
+    """Load an experiment with the command line's overrides applied and stages cut at ``stage``.
+
+    The file is read once, with the ``--set`` assignments (and ``--seed``, ``--population``,
+    ``--generations`` as assignments of their own) applied to its YAML tree; ``--generations``
+    also sets every stage's budget; ``--stage NAME`` runs the stages up to and including NAME.
+    Every check a run needs is made here, before anything is evaluated.
+    """
+    path = experiment_path(file)
+    assignments = list(sets or [])
+    if seed is not None:
+        assignments.append(f"evolution.seed={seed}")
+    if population is not None:
+        assignments.append(f"evolution.population={population}")
+    if generations is not None:
+        assignments.append(f"evolution.generations={generations}")
+    spec, source = load_with_overrides(ExperimentSpec, path, assignments)
+    if generations is not None and spec.stages:
+        spec = replace(spec, stages=tuple(replace(s, generations=generations) for s in spec.stages))
+    experiment = check_experiment(spec, source, path)
+    check_runnable(experiment)
+    if stage is None:
+        return experiment
+    names = [s.name for s in experiment.spec.stages]
+    if stage not in names:
+        raise SpecError("--stage", 0, "", f"{stage!r} is not a stage of {path.name} "
+                        f"({unknown_name_hint(stage, names)})")
+    last = names.index(stage) + 1
+    return replace(
+        experiment,
+        spec=replace(experiment.spec, stages=experiment.spec.stages[:last]),
+        stage_worlds=experiment.stage_worlds[:last],
+    )
+
+
+def _progress(row: dict[str, Any]) -> None:
+    rate = row["evaluations"] / row["seconds"] if row["seconds"] > 0 else float("inf")
+    print(
+        f"[{row['stage']}] generation {row['generation'] + 1}/{row['of']}  best {row['best']:.4f}"
+        f"  mean {row['mean']:.4f}  best ever {row['best_ever']:.4f}  {rate:.1f} evals/s",
+        file=sys.stderr,
+        flush=True,
+    )
+
+
+def _report(summary: Any) -> None:
+    folder = summary.folder
+    print(f"champion (stage {summary.champion_stage}): fitness {summary.champion_fitness:.4f}; "
+          f"{len(summary.rows)} generation(s), {summary.seconds:.1f} s evolving")
+    if summary.target_reached_at is not None:
+        print(f"target reached after {summary.target_reached_at} evaluations")
+    for name in ("spec.yaml", "metrics.csv", "checkpoints", "champion.json", "fitness.png"):
+        print(f"  {folder / name}")
+
+
+def cmd_evolve(args: argparse.Namespace) -> int:
+    experiment = prepare_experiment(args.file, args.set, args.seed, args.generations,
+                                    args.population, args.stage)
+    out = args.out or str(Path("runs") / experiment.spec.name)
+    summary = evolve(experiment, out, workers=args.workers, progress=_progress, force=args.force)
+    _report(summary)
+    return 0
+
+
+def cmd_resume(args: argparse.Namespace) -> int:
+    summary = resume(args.dir, workers=args.workers, generations=args.generations,
+                     progress=_progress)
+    _report(summary)
+    return 0
+
+
+def run_replay(args: argparse.Namespace) -> int:
+    """``evosub replay DIR``: the champion of a run folder, in its stage's world."""
+    champion = load_champion(args.file)
+    experiment, setup, genes, champ = (
+        champion.experiment, champion.setup, champion.genes, champion.record
+    )
+    seed = experiment.spec.episode.seed if args.seed is None else args.seed
+    epoch = getattr(args, "epoch", 0)
+    engine = getattr(args, "engine", None) or setup.engine
+    result = None
+    if isinstance(setup.world, SceneSpec):  # a robot to record; the cart-pole has none
+        out = Path(args.out) if args.out else Path(args.file) / "replay"
+        result = replay(experiment, out, seed=seed, steps=args.steps, gif=args.gif,
+                        controller=champion.controller(), trace=getattr(args, "trace", False),
+                        epoch=epoch, engine=engine)
+    scored = setup if args.steps is None else setup.with_steps(args.steps)
+    evaluator = ChunkEvaluator(replace(scored, engine=engine))
+    try:
+        fitness, errors = evaluator.fitness_for_seeds(genes[None], [seed], [epoch])
+    finally:
+        evaluator.close()
+    if errors:  # not bad input: a bug or a broken install, and its traceback is the report
+        print(f"evosub replay: scoring the champion's episode failed:\n{errors[0]}",
+              file=sys.stderr)
+        return 1
+    print(f"{champ['experiment']} champion (stage {champ['stage']}, evolved fitness "
+          f"{champ['fitness']:.4f}): this episode (seed {seed}) scores {fitness[0]:.4f}"
+          f" ({setup.task.name}, {scored.plan.steps} steps at most)")
+    if result is not None:
+        for line in result.lines(champ["experiment"]):
+            print(line)
+        for f in result.files:
+            print(f"  wrote {f}")
+    return 0
+
+
+def run_graph(args: argparse.Namespace) -> int:
+    """``evosub graph DIR``: the champion's evolved inhibition graph."""
+    champion = load_champion(args.file)
+    gmap, genes, champ = champion.gmap, champion.genes, champion.record
+    controller = champion.controller()
+    drives = [m.drives for m in controller.modules]
+    out = Path(args.output) if args.output else Path(args.file) / "graph.png"
+    path = graph_png(out, gmap.modules, drives, gmap.present(genes), gmap.evolvable(),
+                     title=f"{champ['experiment']} champion (stage {champ['stage']}, fitness "
+                           f"{champ['fitness']:.3f}): evolved inhibition graph")
+    print(f"wrote {path}")
+    return 0
+
+
+def cmd_plot(args: argparse.Namespace) -> int:
+    runs = [RunFolder(d).read_metrics() for d in args.dirs]
+    if len(args.dirs) == 1:
+        out = Path(args.output) if args.output else Path(args.dirs[0]) / "fitness.png"
+        title = f"{Path(args.dirs[0]).name}: best and mean fitness"
+    else:
+        out = Path(args.output or "fitness.png")
+        title = f"best and mean fitness, median and IQR over {len(runs)} runs"
+    thresholds = {f"{v:g}": v for v in args.threshold or []}
+    path = fitness_png(out, runs, title=args.title or title, thresholds=thresholds)
+    for d, rows in zip(args.dirs, runs):
+        last = rows[-1] if rows else None
+        if last:
+            print(f"{d}: {len(rows)} generation(s), last best {last['best']:.4f}, "
+                  f"mean {last['mean']:.4f}")
+    print(f"wrote {path}")
+    return 0
+
+
+def add_commands(sub: Any) -> None:
+    """Register ``evolve``, ``resume`` and ``plot`` on the CLI's subparsers."""
+    p = sub.add_parser("evolve", help="evolve an experiment's architecture, stage by stage")
+    p.add_argument("file", help="an experiment YAML file (or a stock experiment name)")
+    p.add_argument("--out", default=None, help="run folder (default runs/<experiment name>)")
+    p.add_argument("--seed", type=int, default=None, help="run seed (evolution.seed)")
+    p.add_argument("--generations", type=int, default=None, help="generations of every stage")
+    p.add_argument("--population", type=int, default=None, help="population size")
+    p.add_argument("--workers", type=int, default=1, help="worker processes (default 1)")
+    p.add_argument("--stage", default=None, help="stop after this stage")
+    p.add_argument("--set", action="append", metavar="KEY.PATH=VALUE",
+                   help="change one setting, e.g. evolution.trials=2 (repeatable)")
+    p.add_argument("--force", action="store_true", help="replace a run already in --out")
+    p.set_defaults(func=cmd_evolve)
+
+    p = sub.add_parser("resume", help="continue a run from its last good checkpoint")
+    p.add_argument("dir", help="run folder")
+    p.add_argument("--generations", type=int, default=None,
+                   help="new budget of the stage in progress (and later stages)")
+    p.add_argument("--workers", type=int, default=1, help="worker processes (default 1)")
+    p.set_defaults(func=cmd_resume)
+
+    p = sub.add_parser("plot", help="fitness curves of one or more run folders")
+    p.add_argument("dirs", nargs="+", help="run folders (several: median and IQR)")
+    p.add_argument("-o", "--output", default=None,
+                   help="PNG (default DIR/fitness.png, or fitness.png for several runs)")
+    p.add_argument("--threshold", type=float, action="append", help="reference line (repeatable)")
+    p.add_argument("--title", default=None, help="figure title")
+    p.set_defaults(func=cmd_plot)
+
+
+def is_run_folder(path: str) -> bool:
+    """``evosub replay`` and ``graph`` take a run folder or an experiment file."""
+    return Path(path).is_dir()
+
+
+__all__ = ["SpecError", "add_commands", "is_run_folder", "prepare_experiment", "run_graph",
+           "run_replay"]

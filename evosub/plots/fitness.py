@@ -1,0 +1,83 @@
+"""Fitness curves from ``metrics.csv`` files: one run, or the median of several.
+
+Stages are drawn one after another on a shared generation axis, separated by a dotted line and
+labelled, because a later stage's fitness (seed 003 stage 2 adds object bonuses) is not on the
+scale of the earlier one's. With several runs the curves are the median over runs, with the
+interquartile range shaded (replications of one experiment, different seeds).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from matplotlib.ticker import MaxNLocator
+
+from evosub.plots.figure import plt, save_figure
+
+
+def _stages(rows: Sequence[Mapping[str, Any]]) -> list[tuple[str, list[Mapping[str, Any]]]]:
+    out: list[tuple[str, list[Mapping[str, Any]]]] = []
+    for row in rows:
+        if not out or out[-1][0] != row["stage"]:
+            out.append((str(row["stage"]), []))
+        out[-1][1].append(row)
+    return out
+
+
+def fitness_png(
+    path: str | Path,
+    runs: Sequence[Sequence[Mapping[str, Any]]],
+    title: str = "",
+    thresholds: Mapping[str, float] | None = None,
+) -> Path:
+    """Best and mean fitness per generation, per stage; median and IQR over several runs.
+
+    Args:
+        path: PNG to write.
+        runs: The metrics rows of each run (the same experiment).
+        title: Figure title.
+        thresholds: Optional horizontal reference lines, label → fitness.
+    """
+    fig, ax = plt.subplots(figsize=(7.5, 4.2))
+    staged = [_stages(rows) for rows in runs]
+    names = [name for name, _ in staged[0]] if staged else []
+    offset = 0
+    colours = {"best": "#1f77b4", "mean": "#ff7f0e"}
+    for s, name in enumerate(names):
+        per_run = [dict(st)[name] for st in staged if name in dict(st)]
+        length = max(len(rows) for rows in per_run)
+        x = offset + np.arange(length)
+        for key in ("best", "mean"):
+            values = np.full((len(per_run), length), np.nan)
+            for r, rows in enumerate(per_run):
+                values[r, : len(rows)] = [row[key] for row in rows]
+            label = key if s == 0 else None
+            if len(per_run) == 1:
+                ax.plot(x, values[0], color=colours[key], lw=1.6, label=label, marker=".")
+            else:
+                with np.errstate(all="ignore"):
+                    med = np.nanmedian(values, axis=0)
+                    lo, hi = np.nanpercentile(values, [25, 75], axis=0)
+                ax.plot(x, med, color=colours[key], lw=1.6,
+                        label=None if label is None else f"{key} (median of {len(per_run)})")
+                ax.fill_between(x, lo, hi, color=colours[key], alpha=0.2, lw=0)
+        if s:
+            ax.axvline(offset - 0.5, color="#888888", ls=":", lw=1)
+        ax.annotate(f"stage {name}", (offset, 1.0), xycoords=("data", "axes fraction"),
+                    xytext=(2, -12), textcoords="offset points", fontsize=8, color="#444444")
+        offset += length
+    for label, value in (thresholds or {}).items():
+        ax.axhline(value, color="#2ca02c", ls="--", lw=0.9)
+        ax.annotate(label, (1.0, value), xycoords=("axes fraction", "data"), xytext=(-2, 2),
+                    textcoords="offset points", fontsize=7, color="#2ca02c", ha="right")
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+    ax.set_xlabel("generation")
+    ax.set_ylabel("fitness")
+    ax.grid(alpha=0.3)
+    if names:
+        ax.legend(loc="lower right", fontsize=8)
+    ax.set_title(title or "fitness per generation", fontsize=10)
+    return save_figure(fig, path)

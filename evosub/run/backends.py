@@ -1,0 +1,153 @@
+"""Where chunks are evaluated: in the calling process, or in a pool of worker processes.
+
+A backend holds one :class:`~evosub.run.evaluate.ChunkEvaluator` per process, configured with
+the stage's :class:`~evosub.run.setup.EvalSetup`; since a chunk's fitness depends on its seeds
+alone, every backend gives the same numbers — which is what lets a Ray backend be a few lines:
+one actor per worker wrapping a ``ChunkEvaluator``, ``configure`` and ``evaluate`` as remote
+calls.
+"""
+
+from __future__ import annotations
+
+import multiprocessing as mp
+import traceback
+from multiprocessing.connection import Connection
+from typing import Any, Protocol
+
+from evosub.run.evaluate import Chunk, ChunkEvaluator, ChunkResult
+from evosub.run.setup import EvalSetup
+
+
+class Backend(Protocol):
+    """Where chunks are evaluated."""
+
+    workers: int
+
+    def configure(self, setup: EvalSetup) -> None: ...
+
+    def map(self, chunks: list[Chunk]) -> list[ChunkResult]: ...
+
+    def close(self) -> None: ...
+
+
+class InProcessBackend:
+    """Evaluates in the calling process."""
+
+    workers = 1
+
+    def __init__(self) -> None:
+        self._evaluator: ChunkEvaluator | None = None
+
+    def configure(self, setup: EvalSetup) -> None:
+        self.close()
+        self._evaluator = ChunkEvaluator(setup)
+
+    def map(self, chunks: list[Chunk]) -> list[ChunkResult]:
+        if self._evaluator is None:
+            raise RuntimeError("configure() the backend before map()")
+        return [self._evaluator.evaluate(c) for c in chunks]
+
+    def close(self) -> None:
+        if self._evaluator is not None:
+            self._evaluator.close()
+        self._evaluator = None
+
+
+def _worker_main(conn: Connection) -> None:
+    """A worker process: one :class:`ChunkEvaluator`, driven by messages on ``conn``."""
+    evaluator: ChunkEvaluator | None = None
+    try:
+        while True:
+            try:
+                kind, payload = conn.recv()
+            except (EOFError, KeyboardInterrupt):
+                break
+            if kind == "close":
+                break
+            try:
+                if kind == "setup":
+                    if evaluator is not None:
+                        evaluator.close()
+                    evaluator = ChunkEvaluator(payload)
+                    conn.send(("ok", None))
+                elif kind == "eval" and evaluator is not None:
+                    conn.send(("ok", evaluator.evaluate(payload)))
+                else:
+                    conn.send(("error", f"unexpected message {kind!r}"))
+            except Exception:  # noqa: BLE001 - reported to the parent, which raises
+                conn.send(("error", traceback.format_exc()))
+    finally:
+        if evaluator is not None:
+            evaluator.close()
+        conn.close()
+
+
+class ProcessPoolBackend:
+    """``workers`` processes, each with its own world; chunk ``k`` goes to worker ``k``.
+
+    Processes are started with ``spawn`` so a worker inherits nothing but its messages.
+    """
+
+    def __init__(self, workers: int, start_method: str = "spawn") -> None:
+        if workers < 1:
+            raise ValueError(f"workers must be >= 1, got {workers}")
+        self.workers = int(workers)
+        ctx = mp.get_context(start_method)
+        self._conns: list[Connection] = []
+        self._procs: list[Any] = []
+        for _ in range(self.workers):
+            parent, child = ctx.Pipe()
+            proc = ctx.Process(  # type: ignore[attr-defined]
+                target=_worker_main, args=(child,), daemon=True
+            )
+            proc.start()
+            child.close()
+            self._conns.append(parent)
+            self._procs.append(proc)
+
+    def _receive(self, k: int) -> Any:
+        try:
+            status, payload = self._conns[k].recv()
+        except (EOFError, OSError):
+            code = self._procs[k].exitcode
+            raise RuntimeError(f"evaluation worker {k} died (exit code {code})") from None
+        if status != "ok":
+            raise RuntimeError(f"evaluation worker {k} failed:\n{payload}")
+        return payload
+
+    def configure(self, setup: EvalSetup) -> None:
+        for conn in self._conns:
+            conn.send(("setup", setup))
+        for k in range(self.workers):
+            self._receive(k)
+
+    def map(self, chunks: list[Chunk]) -> list[ChunkResult]:
+        results: list[ChunkResult] = []
+        for start in range(0, len(chunks), self.workers):
+            group = chunks[start : start + self.workers]
+            for k, chunk in enumerate(group):
+                self._conns[k].send(("eval", chunk))
+            results += [self._receive(k) for k in range(len(group))]
+        return results
+
+    def close(self) -> None:
+        for conn in self._conns:
+            try:
+                conn.send(("close", None))
+            except (OSError, BrokenPipeError):
+                pass
+        for proc in self._procs:
+            proc.join(timeout=10)
+            if proc.is_alive():
+                proc.terminate()
+                proc.join(timeout=5)
+        for conn in self._conns:
+            conn.close()
+        self._conns, self._procs = [], []
+
+
+def make_backend(workers: int) -> Backend:
+    """In process for one worker, a process pool for more."""
+    return InProcessBackend() if workers <= 1 else ProcessPoolBackend(workers)
+
+

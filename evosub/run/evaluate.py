@@ -1,0 +1,159 @@
+"""Evaluation: genomes → fitness, one chunk of a generation at a time.
+
+The unit of work is a :class:`Chunk` — some individuals of one generation, with their genes —
+and a :class:`ChunkEvaluator` turns a chunk into raw fitness ``(individuals, rows)`` (rows =
+trials × epochs, :mod:`evosub.worlds.episode`). It holds a batched world (any engine's, or the
+cart-pole: :func:`evosub.worlds.engines.make_world`) and a controller, built once and reused for
+every chunk of the same size, and nothing else: episode ``(generation, individual, trial)`` is
+seeded by ``SeedSequence([run_seed, generation, individual, trial])`` alone, and an entry's
+episode is bit-identical whatever its batch or its place in it. So evaluating a chunk is
+idempotent, and the fitness does not depend on the backend (:mod:`evosub.run.backends`), the
+number of workers, or which worker ran what.
+
+Failures never reach selection as numbers: a batch that raises gets NaN (the optimiser records
+it as the worst and logs it), and the error text travels back with the result to be logged by
+the parent process.
+"""
+
+from __future__ import annotations
+
+import logging
+import traceback
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from evosub.run.setup import EvalSetup, episode_seed, install
+from evosub.worlds.engines import make_world
+from evosub.worlds.episode import Policy, SignalActuators, play
+from evosub.worlds.protocol import World
+from evosub.worlds.scene import SceneSpec
+from evosub.worlds.tasks import Task, arena_bounds
+
+if TYPE_CHECKING:
+    from evosub.arbitration import Controller
+
+logger = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True, eq=False)
+class Chunk:
+    """Some individuals of one generation: indices into the population and their genes."""
+
+    generation: int
+    individuals: np.ndarray  # (n,) int
+    genes: np.ndarray  # (n, L)
+
+
+@dataclass(frozen=True, eq=False)
+class ChunkResult:
+    """Raw fitness ``(n, rows)`` of a chunk and the errors met while computing it."""
+
+    fitness: np.ndarray
+    errors: tuple[str, ...] = field(default=())
+
+
+class ChunkEvaluator:
+    """Evaluates chunks of one stage; owns its world and controller (one per process)."""
+
+    def __init__(self, setup: EvalSetup) -> None:
+        self.setup = setup
+        self._world: World | None = None
+        self._controller: Controller | None = None
+        world = setup.world
+        self._bounds = (
+            arena_bounds(world.arena.segments()) if isinstance(world, SceneSpec) else None
+        )
+
+    def close(self) -> None:
+        if self._world is not None:
+            self._world.close()
+        self._world = self._controller = None
+
+    def _ensure(self, batch: int) -> tuple[World, Controller]:
+        if self._world is None or self._world.batch != batch:
+            self.close()
+            self._world = make_world(self.setup.world, batch, self.setup.engine)
+            self._controller = self.setup.controller()
+        assert self._controller is not None
+        return self._world, self._controller
+
+    def task(self) -> Task:
+        return self.setup.task.build(life=self.setup.plan.steps)
+
+    def policy(self, controller: Controller) -> Policy:
+        """The controller, with the actuators its signals drive (the cart's force) added."""
+        if not self.setup.signals:
+            return controller
+        return SignalActuators(controller, self.setup.signals)
+
+    def fitness_for_seeds(
+        self, genes: np.ndarray, seeds: list, epochs: list[int] | None = None
+    ) -> tuple[np.ndarray, list[str]]:
+        """Fitness of episode ``k`` = genome row ``k`` with seed ``seeds[k]`` (epoch index
+        ``epochs[k]``, default 0), in world batches of equal size."""
+        epochs = [0] * len(seeds) if epochs is None else epochs
+        jobs = len(seeds)
+        out = np.full(jobs, np.nan)
+        errors: list[str] = []
+        if jobs == 0:
+            return out, errors
+        n_batches = -(-jobs // self.setup.batch)
+        size = -(-jobs // n_batches)
+        for start in range(0, jobs, size):
+            stop = min(start + size, jobs)
+            pad = list(range(start, stop)) + [stop - 1] * (size - (stop - start))
+            try:
+                fit = self._episodes(genes[pad], [seeds[k] for k in pad], [epochs[k] for k in pad])
+                out[start:stop] = fit[: stop - start]
+            except Exception:  # noqa: BLE001 - a failed evaluation is the worst, and logged
+                errors.append(traceback.format_exc())
+                self.close()  # the world may be in any state: rebuild it
+        return out, errors
+
+    def _episodes(self, genes: np.ndarray, seeds: list, epochs: list[int]) -> np.ndarray:
+        world, ctl = self._ensure(len(seeds))
+        install(ctl, self.setup.gmap, genes)
+        task = self.task()
+        task.reset(len(seeds), self._bounds)
+        play(world, self.policy(ctl), seeds, self.setup.plan, epochs=epochs, task=task)
+        return task.fitness()
+
+    def evaluate(self, chunk: Chunk) -> ChunkResult:
+        """Raw fitness ``(n, rows)`` of a chunk (rows = trials × epochs); idempotent."""
+        rows, seed = self.setup.rows, self.setup.run_seed
+        epochs = self.setup.plan.epochs
+        genes = np.repeat(np.asarray(chunk.genes, dtype=np.float64), rows, axis=0)
+        seeds = [
+            episode_seed(seed, chunk.generation, int(i), r)
+            for i in chunk.individuals
+            for r in range(rows)
+        ]
+        epoch_of = [r % epochs for _ in chunk.individuals for r in range(rows)]
+        fit, errors = self.fitness_for_seeds(genes, seeds, epoch_of)
+        return ChunkResult(fit.reshape(len(chunk.individuals), rows), tuple(errors))
+
+
+class Evaluator:
+    """Maps a population to raw fitness through a backend, one contiguous chunk per worker."""
+
+    def __init__(self, backend: Any) -> None:
+        self.backend = backend
+
+    def configure(self, setup: EvalSetup) -> None:
+        self.backend.configure(setup)
+
+    def evaluate(self, genes: np.ndarray, generation: int) -> np.ndarray:
+        """Raw fitness ``(N, trials × epochs)``; errors are logged, their episodes are NaN."""
+        n = genes.shape[0]
+        parts = np.array_split(np.arange(n), min(self.backend.workers, n))
+        chunks = [Chunk(generation, idx, genes[idx]) for idx in parts if idx.size]
+        results = self.backend.map(chunks)
+        for result in results:
+            for error in result.errors:
+                logger.error("generation %d: an evaluation failed:\n%s", generation, error)
+        return np.concatenate([r.fitness for r in results], axis=0)
+
+    def close(self) -> None:
+        self.backend.close()

@@ -1,0 +1,293 @@
+"""Incremental evolution end to end: stages, the optimiser, evaluation, run folders, resume.
+
+For each stage (seed 003 §1.5) the genome grows by the segments of the modules the stage adds
+(earlier segments frozen); the stage's optimiser (:mod:`evosub.run.optimisers`) starts from a
+random population, or — in a later stage — from the previous stage's champion or final
+population. Each generation is asked of the optimiser, evaluated (trials aggregated by mean or
+worst case), told, and checkpointed with everything a resume needs — the optimiser and its RNG
+state, the metrics so far — so that a run resumed from any checkpoint continues bit-identically.
+With ``evolution.target`` a stage stops at the end of the generation in which a genome first
+reached it; that evaluation's number is recorded. Every kind of world — a pybullet scene, the
+cart-pole — runs through the same loop: only the :class:`~evosub.run.setup.EvalSetup` differs.
+
+Episode seeds are ``SeedSequence([run_seed, generation, individual, trial])`` with
+``generation`` counted over the whole run (stage 2's first generation follows stage 1's last).
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from evosub.arbitration import Controller
+from evosub.evolution import aggregate_fitness
+from evosub.genomes import genome_to_dict, save_genome
+from evosub.plots.fitness import fitness_png
+from evosub.run.backends import make_backend
+from evosub.run.checks import check_runnable
+from evosub.run.evaluate import Evaluator
+from evosub.run.folder import RunError, RunFolder
+from evosub.run.optimisers import Optimiser, make_optimiser
+from evosub.run.setup import genome_maps, install, stage_setup
+from evosub.spec.experiment import Experiment, ExperimentSpec, check_experiment
+from evosub.spec.reader import dump, load
+
+logger = logging.getLogger(__name__)
+Progress = Callable[[dict[str, Any]], None]
+
+
+@dataclass(frozen=True)
+class RunSummary:
+    """What a finished (or resumed) run did."""
+
+    folder: Path
+    rows: list[dict[str, Any]]
+    champion_fitness: float
+    champion_stage: str
+    seconds: float
+    target_reached_at: int | None = None
+
+
+def portable(experiment: Experiment) -> ExperimentSpec:
+    """The resolved spec with world files as absolute paths, so it loads from the run folder."""
+    base = experiment.path.parent
+
+    def fix(ref: str) -> str:
+        if ref.endswith((".yaml", ".yml")) and (base / ref).exists():
+            return str((base / ref).resolve())
+        return ref
+
+    spec = experiment.spec
+    return replace(spec, world=fix(spec.world), stages=tuple(
+        replace(s, world=None if s.world is None else fix(s.world)) for s in spec.stages))
+
+
+def load_run_experiment(folder: RunFolder) -> Experiment:
+    """The experiment a run folder's ``spec.yaml`` describes."""
+    if not folder.spec_path.exists():
+        raise RunError(folder.path, "no spec.yaml: not an evosub run folder")
+    spec, source = load(ExperimentSpec, folder.spec_path)
+    return check_experiment(spec, source, folder.spec_path)
+
+
+class Run:
+    """One run folder being evolved."""
+
+    def __init__(self, experiment: Experiment, folder: RunFolder, workers: int = 1,
+                 progress: Progress | None = None) -> None:
+        self.experiment = experiment
+        self.spec = experiment.spec
+        self.folder = folder
+        self.workers = workers
+        self.progress = progress
+        self.maps = genome_maps(self.spec)
+        self.rows: list[dict[str, Any]] = []
+        self.elapsed = 0.0
+        self.stage = 0
+        self.optimiser: Optimiser | None = None
+
+    # ------------------------------------------------------------------ state
+    def restore(self) -> None:
+        """Continue from the newest good checkpoint."""
+        self.folder.remove_partial_writes()
+        ckpt = self.folder.load_checkpoint()
+        meta = ckpt.meta
+        try:
+            self.stage = int(meta["stage"])
+            gmap = self.maps[self.stage]
+            state = {**meta["ga"], "arrays": ckpt.arrays}  # "ga": any optimiser's state
+            optimiser = make_optimiser(self.experiment, gmap, self.stage, None)
+            optimiser.load_state_dict(state)
+        except (KeyError, IndexError, ValueError, TypeError) as exc:
+            raise RunError(ckpt.path, f"does not fit this run's spec.yaml ({exc})") from None
+        self.optimiser = optimiser
+        self.rows = list(meta["metrics"])
+        self.elapsed = float(meta["elapsed"])
+        logger.info("resuming from %s (stage %s, generation %d)", ckpt.path.name,
+                    self.spec.stages[self.stage].name, optimiser.generation)
+
+    def _checkpoint(self) -> None:
+        assert self.optimiser is not None
+        state = self.optimiser.state_dict()
+        arrays = state.pop("arrays")
+        meta = {
+            "stage": self.stage, "stage_name": self.spec.stages[self.stage].name,
+            "ga": state, "metrics": self.rows, "elapsed": self.elapsed,
+        }
+        self.folder.save_checkpoint(len(self.rows), meta, arrays)
+        self.folder.write_metrics(self.rows)
+
+    def _champion(self, controller: Controller) -> None:
+        assert self.optimiser is not None and self.optimiser.champion is not None
+        champ = self.optimiser.champion
+        gmap = self.maps[self.stage]
+        install(controller, gmap, champ.genes[None])
+        controller.reset(1)  # learned generator state exists from a reset on (its start value)
+        stage = self.spec.stages[self.stage]
+        meta = {"experiment": self.spec.name, "stage": stage.name,
+                "fitness": champ.fitness, "run_seed": self.spec.evolution.seed}
+        save_genome(self.folder.path / "champion.genome.json", gmap.layout, champ.genes, meta)
+        self.folder.write_champion({
+            **meta,
+            "stage_index": self.stage,
+            "generations": self.optimiser.generation,
+            "genome": genome_to_dict(gmap.layout, champ.genes, meta),
+            "controller": controller.to_dict(),
+        })
+
+    def plot(self) -> Path:
+        return fitness_png(self.folder.path / "fitness.png", [self.rows],
+                           title=f"{self.spec.name}: fitness (run seed {self.spec.evolution.seed})")
+
+    # ------------------------------------------------------------------ loop
+    def run(self) -> RunSummary:
+        evaluator = Evaluator(make_backend(self.workers))
+        try:
+            while self.stage < len(self.spec.stages):
+                self._run_stage(evaluator)
+                if self.stage + 1 == len(self.spec.stages):
+                    break
+                self.stage += 1
+                self.optimiser = make_optimiser(
+                    self.experiment, self.maps[self.stage], self.stage, self.optimiser
+                )
+        finally:
+            evaluator.close()
+        if self.rows:
+            self.plot()
+        assert self.optimiser is not None
+        champ = self.optimiser.champion
+        reached = [r["target_reached_at"] for r in self.rows if "target_reached_at" in r]
+        return RunSummary(self.folder.path, self.rows,
+                          float("nan") if champ is None else champ.fitness,
+                          self.spec.stages[self.stage].name, self.elapsed,
+                          reached[0] if reached else None)
+
+    def _reached_target(self) -> bool:
+        target = self.spec.evolution.target
+        champ = None if self.optimiser is None else self.optimiser.champion
+        return target is not None and champ is not None and champ.fitness >= target
+
+    def _record_target(self, fitness: np.ndarray, rows: int, done: int) -> None:
+        """Note the episode count at which the first genome reached the target (ask order)."""
+        target = self.spec.evolution.target
+        first = int(np.flatnonzero(np.asarray(fitness) >= target)[0])
+        at = done + (first + 1) * rows
+        self.rows[-1]["target_reached_at"] = at
+        logger.info("target %g reached by genome %d of generation %d: %d evaluations", target,
+                    first, self.rows[-1]["generation"], at)
+
+    def _run_stage(self, evaluator: Evaluator) -> None:
+        spec, stage = self.spec, self.spec.stages[self.stage]
+        if self.optimiser is None:
+            self.optimiser = make_optimiser(
+                self.experiment, self.maps[self.stage], self.stage, None
+            )
+        optimiser = self.optimiser
+        budget = int(stage.generations or 0)
+        if optimiser.generation >= budget or self._reached_target():
+            return
+        setup = stage_setup(self.experiment, self.stage, gmap=self.maps[self.stage])
+        controller = setup.controller()  # writes champion.json: no world needed
+        evaluator.configure(setup)
+        while optimiser.generation < budget and not self._reached_target():
+            start = time.perf_counter()
+            genes = optimiser.ask()
+            raw = evaluator.evaluate(genes, len(self.rows))
+            fitness = aggregate_fitness(raw[:, None, :], trials=spec.evolution.aggregate)
+            stats = optimiser.tell(fitness)
+            seconds = time.perf_counter() - start
+            self.elapsed += seconds
+            done = self.rows[-1]["total_evaluations"] if self.rows else 0
+            self.rows.append({
+                "stage": stage.name, "generation": stats.generation, "best": stats.best,
+                "mean": stats.mean, "median": stats.median, "std": stats.std,
+                "evaluations": int(raw.size), "total_evaluations": int(done + raw.size),
+                "nonfinite": stats.n_nonfinite, "seconds": seconds,
+            })
+            if self._reached_target():  # for the first time: the loop stops here
+                self._record_target(fitness, raw.shape[1], done)
+            self._checkpoint()
+            if optimiser.champion is not None:
+                self._champion(controller)
+            if self.progress is not None:
+                self.progress({**self.rows[-1], "of": budget, "best_ever": stats.best_ever})
+        self.plot()
+
+
+def evolve(experiment: Experiment, out: str | Path, workers: int = 1,
+           progress: Progress | None = None, force: bool = False) -> RunSummary:
+    """Evolve ``experiment`` into the run folder ``out`` (which must not hold a run yet)."""
+    check_runnable(experiment)  # before anything is written
+    folder = RunFolder(out)
+    if folder.exists() and not force:
+        raise RunError(folder.path, "already holds a run: resume it with `evosub resume "
+                                    f"{folder.path}`, or choose another --out (or --force)")
+    if force and folder.exists():
+        _clear(folder)
+    folder.path.mkdir(parents=True, exist_ok=True)
+    folder.write_spec(dump(portable(experiment)))
+    with _log_to(folder):
+        return Run(experiment, folder, workers, progress).run()
+
+
+def resume(out: str | Path, workers: int = 1, generations: int | None = None,
+           progress: Progress | None = None) -> RunSummary:
+    """Continue the run in ``out`` from its newest good checkpoint.
+
+    ``generations`` sets the budget of the stage in progress and of the stages after it; stages
+    already finished keep theirs. The updated budget is written back to ``spec.yaml``.
+    """
+    folder = RunFolder(out)
+    experiment = load_run_experiment(folder)
+    ckpt_stage = int(folder.load_checkpoint().meta.get("stage", 0))
+    if generations is not None:
+        spec = experiment.spec
+        stages = tuple(replace(s, generations=generations) if i >= ckpt_stage else s
+                       for i, s in enumerate(spec.stages))
+        evolution = replace(spec.evolution, generations=generations)
+        experiment = replace(experiment, spec=replace(spec, stages=stages, evolution=evolution))
+        folder.write_spec(dump(experiment.spec))
+    with _log_to(folder):
+        run = Run(experiment, folder, workers, progress)
+        run.restore()
+        return run.run()
+
+
+def _clear(folder: RunFolder) -> None:
+    for name in ("spec.yaml", "metrics.csv", "champion.json", "champion.genome.json",
+                 "fitness.png", "evolve.log"):
+        (folder.path / name).unlink(missing_ok=True)
+    if folder.checkpoints.is_dir():
+        for p in folder.checkpoints.iterdir():
+            p.unlink()
+
+
+class _log_to:  # noqa: N801 - used as a context manager, reads like a function
+    """Copy evosub's log records to ``DIR/evolve.log`` while a run is in progress."""
+
+    def __init__(self, folder: RunFolder) -> None:
+        self.handler = logging.FileHandler(folder.path / "evolve.log", encoding="utf-8")
+        self.handler.setFormatter(logging.Formatter("%(asctime)s %(levelname)s %(name)s: "
+                                                    "%(message)s"))
+        self.handler.setLevel(logging.INFO)
+        self.logger = logging.getLogger("evosub")
+
+    def __enter__(self) -> None:
+        self.logger.addHandler(self.handler)
+        if self.logger.level == logging.NOTSET or self.logger.level > logging.INFO:
+            self.previous = self.logger.level
+            self.logger.setLevel(logging.INFO)
+        else:
+            self.previous = self.logger.level
+
+    def __exit__(self, *exc: object) -> None:
+        self.logger.removeHandler(self.handler)
+        self.handler.close()
+        self.logger.setLevel(self.previous)

@@ -1,0 +1,163 @@
+"""What evaluating one stage needs, built once per stage from a loaded experiment.
+
+:func:`stage_setup` turns an experiment's stage into an :class:`EvalSetup` — the stage's
+architecture, world spec and engine, genome map, task and trial plan, the run seed, and the
+actuators driven by controller signals — immutable and picklable, so the same object configures
+the in-process evaluator and every worker of a pool. Nothing here opens a simulator: a
+controller's body comes from :func:`evosub.spec.experiment.body`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import numpy as np
+
+from evosub.arbitration import Controller
+from evosub.errors import Source
+from evosub.run.genome_map import GenomeMap, stage_maps
+from evosub.spec.architecture import ArchitectureSpec, build_controller
+from evosub.spec.evolution import TaskSpec
+from evosub.spec.experiment import Experiment, ExperimentSpec, body
+from evosub.worlds.engines import WorldSpec
+from evosub.worlds.episode import TrialPlan, single_trial
+
+
+@dataclass(frozen=True, eq=False)
+class EvalSetup:
+    """Everything needed to evaluate one stage's genomes; picklable and immutable.
+
+    Attributes:
+        architecture: The experiment's architecture, restricted to the stage's modules.
+        source: Where it was read, for error messages.
+        world: The stage's world (a scene, retimed; or the cart-pole's configuration).
+        engine: The engine that steps a scene (``episode.engine``).
+        gmap: The stage's genome map.
+        task: The stage's fitness.
+        plan: The trials an epoch is made of (:mod:`evosub.worlds.episode`).
+        trials: Episodes per individual (each ``plan.epochs`` epochs).
+        run_seed: First entry of every episode's ``SeedSequence``.
+        batch: Most episodes one world steps in lockstep (speed only, never results).
+        signals: ``{actuator: signal}`` for actuators a controller signal drives.
+    """
+
+    architecture: ArchitectureSpec
+    source: Source
+    world: WorldSpec
+    engine: str
+    gmap: GenomeMap
+    task: TaskSpec
+    plan: TrialPlan
+    trials: int
+    run_seed: int
+    batch: int = 40
+    signals: dict[str, str] = field(default_factory=dict)
+
+    @property
+    def rows(self) -> int:
+        """Episodes (batch entries) per individual: trials × epochs, epoch = row % epochs."""
+        return self.trials * self.plan.epochs
+
+    def with_steps(self, steps: int) -> EvalSetup:
+        """The same setup playing one plain trial of ``steps`` (``replay --steps``)."""
+        return replace(self, plan=single_trial(steps))
+
+    def controller(self) -> Controller:
+        """A controller for the stage's modules, for the body of the stage's world."""
+        channels, actuators = body(self.world, self.task)
+        return build_controller(
+            self.architecture, channels, actuators, self.source, ("architecture",)
+        )
+
+
+def genome_maps(spec: ExperimentSpec) -> list[GenomeMap]:
+    """Each stage's genome map (a stage's genome extends the previous one's)."""
+    return stage_maps(
+        spec.architecture, spec.evolution.genome, [(s.name, s.modules) for s in spec.stages]
+    )
+
+
+def stage_architecture(spec: ArchitectureSpec, modules: tuple[str, ...]) -> ArchitectureSpec:
+    """The architecture restricted to a stage's modules (and the links among them)."""
+    return replace(
+        spec,
+        modules=tuple(m for m in spec.modules if m.label in modules),
+        links=tuple(k for k in spec.links if k.source in modules and k.target in modules),
+    )
+
+
+def resolve_signal(controller: Controller, signal: str) -> str:
+    """The full name of a one-number controller signal; ValueError names the candidates."""
+    names = list(controller.signal_widths)
+    if signal in names:
+        chosen = signal
+    else:
+        matches = [n for n in names if n.rpartition(".")[2] == signal]
+        if len(matches) != 1:
+            raise ValueError(
+                f"signal {signal!r} names {len(matches)} of the architecture's signals "
+                f"({', '.join(names) or 'none'}); name one as <module>.<signal>"
+            )
+        chosen = matches[0]
+    if controller.signal_widths[chosen] != 1:
+        raise ValueError(
+            f"signal {chosen!r} has width {controller.signal_widths[chosen]}; an actuator "
+            "driven by a signal takes one number"
+        )
+    return chosen
+
+
+def signal_actuators(task: TaskSpec, controller: Controller, source: Source) -> dict[str, str]:
+    """``{actuator: full signal name}`` for the actuators the task drives by signals."""
+    out: dict[str, str] = {}
+    for actuator, param in type(task.build(life=1)).signals.items():
+        try:
+            out[actuator] = resolve_signal(controller, task.params[param])
+        except ValueError as exc:
+            raise source.error(("task", "params", param), str(exc)) from None
+    return out
+
+
+def stage_setup(
+    experiment: Experiment,
+    stage: int,
+    *,
+    gmap: GenomeMap | None = None,
+    trials: int | None = None,
+    batch: int | None = None,
+) -> EvalSetup:
+    """The :class:`EvalSetup` of ``experiment``'s stage ``stage`` (index).
+
+    ``trials`` and ``batch`` default to the experiment's ``evolution`` settings (a replay
+    scores one episode at a time: ``trials=1, batch=1``).
+    """
+    spec = experiment.spec
+    stage_spec = spec.stages[stage]
+    gmap = genome_maps(spec)[stage] if gmap is None else gmap
+    task = stage_spec.task or spec.task
+    setup = EvalSetup(
+        architecture=stage_architecture(spec.architecture, gmap.modules),
+        source=experiment.source,
+        world=experiment.stage_worlds[stage],
+        engine=spec.episode.engine,
+        gmap=gmap,
+        task=task,
+        plan=experiment.plan(stage),
+        trials=spec.evolution.trials if trials is None else trials,
+        run_seed=spec.evolution.seed,
+        batch=spec.evolution.batch if batch is None else batch,
+    )
+    signals = signal_actuators(task, setup.controller(), experiment.source)
+    return replace(setup, signals=signals) if signals else setup
+
+
+def install(controller: Controller, gmap: GenomeMap, genes: np.ndarray) -> None:
+    """Install one batch entry per genome row."""
+    params = gmap.decode(genes)
+    controller.set_parameters(params.activation, params.links, params.generators or None)
+
+
+def episode_seed(run_seed: int, generation: int, individual: int, trial: int) -> Any:
+    """The seed of one episode (DESIGN §2): independent of backend, workers and batches."""
+    return np.random.SeedSequence([run_seed, generation, individual, trial])

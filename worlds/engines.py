@@ -1,0 +1,61 @@
+"""Which implementation of the World protocol steps a world, and what a world looks like to a
+controller before it is built.
+
+A scene (:class:`~evosub.worlds.scene.SceneSpec`) runs on an *engine* chosen by name from
+:data:`ENGINES` — ``pybullet``, the physics reference — and the cart-pole
+(:class:`~evosub.worlds.pole.PoleConfig`) is its own numpy world. Engines are registered as
+``"module:Class"`` paths, imported when first chosen, so naming one never loads another's
+libraries. A new engine is one entry here and a pass of :func:`evosub.worlds.contract.check_world`.
+
+:func:`interface` gives a world's channels and actuators from its spec alone, so building a
+controller (to check an architecture, or to write a champion) never opens a simulator.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from evosub.registry import Registry
+from evosub.worlds.pole import PoleConfig, PoleWorld
+from evosub.worlds.protocol import World
+from evosub.worlds.scene import SceneSpec
+
+WorldSpec = SceneSpec | PoleConfig
+
+ENGINES: Registry[Any] = Registry("engine", {"pybullet": "evosub.worlds.bullet:BulletWorld"})
+
+DEFAULT_ENGINE = "pybullet"
+
+
+def interface(spec: WorldSpec) -> tuple[dict[str, int], tuple[str, ...]]:
+    """``(channels, actuators)`` of the world ``spec`` describes, without building it.
+
+    Every engine gives a scene the same channels: ``ir`` and ``light`` (one per IR sensor),
+    ``floor``, ``battery``; ``camera`` (its sectors) when a robot carries one; ``barrier`` and
+    ``gripper_state`` with a gripper, which also adds the ``gripper`` actuator.
+    """
+    if isinstance(spec, PoleConfig):
+        return {"pole": spec.n_obs}, ("force",)
+    counts = {r.model.ir.count for r in spec.robots}  # type: ignore[union-attr]
+    if len(counts) > 1:
+        raise ValueError("all robots of a world must have the same number of IR sensors")
+    count = counts.pop()
+    channels = {"ir": count, "light": count, "floor": 1, "battery": 1}
+    sectors = {r.camera.sectors for r in spec.robots if r.camera is not None}
+    if len(sectors) > 1:
+        raise ValueError("all cameras of a world must have the same number of sectors")
+    if sectors:
+        channels["camera"] = sectors.pop()
+    if any(r.gripper is not None for r in spec.robots):
+        channels.update({"barrier": 1, "gripper_state": 2})
+        return channels, ("wheels", "gripper")
+    return channels, ("wheels",)
+
+
+def make_world(spec: WorldSpec, batch: int = 1, engine: str = DEFAULT_ENGINE) -> World:
+    """``batch`` copies of the world ``spec`` on ``engine`` (the cart-pole ignores it)."""
+    if isinstance(spec, PoleConfig):
+        return PoleWorld(spec, batch)
+    cls = ENGINES.resolve(engine)
+    world: World = cls(spec, batch)
+    return world

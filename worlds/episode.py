@@ -1,0 +1,267 @@
+"""Episodes made of trials, and the one loop that plays them (seed 004's epochs × trials).
+
+Seed 004 tests a CTRNN for several *epochs* of several *trials*: the network is re-initialised
+at the start of each epoch but not between its trials, so what it learnt in trial 1 (where the
+reward is) can be used in trials 2…n, and the world changes between trials — the robot is
+re-placed, the reward zone switches side after k trials (§3), a poison zone appears from the
+second trial on (§4), a trial can be longer than the others (the T-maze's first).
+
+Epochs are independent of each other (every state is re-initialised), so they run side by side
+as batch entries; the trials of an epoch run one after the other in its entry. One entry's
+episode = one epoch:
+
+- trial 0 starts with a full reset of world and controller (scope ``"epoch"``);
+- trial k > 0 re-places the robot (``World.reset`` of that entry with the trial's seed, which
+  also refills the battery and restores the scene's zones) and resets the controller with scope
+  ``"episode"``: arbitration and reactive modules start afresh, generators declared
+  ``reset_on: epoch`` (the CTRNN) keep their state;
+- before each trial the reward schedule enables one of its zones per entry (and, from
+  ``poison.from_trial`` on, the matching poison zone) and tells the task which side is on.
+
+An entry's seed is split into a world stream (trial k > 0 get children of it), a controller
+stream and a schedule stream (the random first side), so an entry's episode never depends on
+its batch, its place in it, or the worker that ran it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any, Literal, Protocol
+
+import numpy as np
+
+from evosub.errors import SpecValueError
+from evosub.worlds.protocol import Seed, World
+
+StepHook = Callable[[int, dict[str, np.ndarray], dict[str, np.ndarray]], None]
+TrialHook = Callable[[int, np.ndarray], None]
+
+
+class Policy(Protocol):
+    """What drives a world: :class:`evosub.arbitration.Controller` is one.
+
+    ``reset(mask_or_batch, rngs, scope)`` starts the entries of a boolean mask (or a whole
+    batch of that size) with one generator each; ``scope`` is ``"epoch"`` (every state) or
+    ``"episode"`` (a new trial: state declared ``reset_on: epoch`` is kept). ``step`` maps one
+    robot's readings ``{channel: (P, width)}`` to commands ``{actuator: (P, width)}``.
+    """
+
+    def reset(self, mask: np.ndarray | int, rng: Any = None, scope: Any = "episode") -> None: ...
+
+    def step(self, obs: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]: ...
+
+
+class SignalActuators:
+    """A policy whose commands also drive actuators from named signals of the controller.
+
+    The cart-pole's ``force`` is a module's signal (``brain.force``), not an arbitrated
+    resource like the wheels: this wrapper adds ``{actuator: info.signals[signal]}`` to the
+    controller's commands, so the episode runner sees one policy either way.
+    """
+
+    def __init__(self, controller: Any, signals: Mapping[str, str]) -> None:
+        self.controller = controller
+        self.signals = dict(signals)
+
+    @property
+    def info(self) -> Any:
+        return self.controller.info
+
+    def reset(self, mask: np.ndarray | int, rng: Any = None, scope: Any = "episode") -> None:
+        self.controller.reset(mask, rng, scope=scope)
+
+    def step(self, obs: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
+        commands = self.controller.step(obs)
+        signals = self.controller.info.signals
+        return {**commands, **{a: signals[s] for a, s in self.signals.items()}}
+
+
+@dataclass(frozen=True)
+class RewardSchedule:
+    """Which of a world's zones is the reward, per epoch and trial.
+
+    Attributes:
+        zones: The alternatives (``[reward_left, reward_right]``); exactly one is enabled.
+        first: ``random``: each epoch starts on a side drawn from its schedule stream (seed
+            004 §3); ``by_epoch``: epoch ``e`` starts on side ``e // (epochs / sides)`` so the
+            sides get equally many epochs in order (§4: "two epochs with the reward-zone in
+            each arm").
+        switch_after: Trials after which the reward moves to the next alternative (§3: 3);
+            ``None``: it stays for the whole epoch.
+    """
+
+    zones: tuple[str, ...]
+    first: Literal["random", "by_epoch"] = "random"
+    switch_after: int | None = None
+
+    def __post_init__(self) -> None:
+        if len(self.zones) < 2:
+            raise SpecValueError("zones", "a reward schedule needs at least two zones")
+        if self.switch_after is not None and self.switch_after < 1:
+            raise SpecValueError("switch_after", f"must be >= 1, got {self.switch_after}")
+
+
+@dataclass(frozen=True)
+class PoisonSchedule:
+    """Poison zones: ``zones[k]`` is enabled while reward alternative ``k`` is, from a trial on.
+
+    Attributes:
+        zones: One per reward alternative (the T-maze's: the zone in the *opposite* arm).
+        from_trial: First trial (1-based) with poison (seed 004 §4: 2).
+    """
+
+    zones: tuple[str, ...]
+    from_trial: int = 2
+
+    def __post_init__(self) -> None:
+        if self.from_trial < 1:
+            raise SpecValueError("from_trial", f"must be >= 1, got {self.from_trial}")
+
+
+@dataclass(frozen=True)
+class TrialPlan:
+    """What one epoch is: trial lengths and the zone schedule.
+
+    Attributes:
+        trial_steps: Control steps of each trial, in order.
+        epochs: Epochs per evaluation (each its own batch entry).
+        reward: The reward schedule, or ``None``.
+        poison: The poison schedule, or ``None``.
+    """
+
+    trial_steps: tuple[int, ...]
+    epochs: int = 1
+    reward: RewardSchedule | None = None
+    poison: PoisonSchedule | None = None
+
+    @property
+    def trials(self) -> int:
+        return len(self.trial_steps)
+
+    @property
+    def steps(self) -> int:
+        """Control steps of a whole epoch (the life a task normalises by)."""
+        return int(sum(self.trial_steps))
+
+    def first_sides(self, epochs: np.ndarray, rngs: Sequence[np.random.Generator]) -> np.ndarray:
+        """``(P,)`` the reward alternative each entry's epoch starts on."""
+        if self.reward is None:
+            return np.zeros(len(epochs), dtype=np.int64)
+        n = len(self.reward.zones)
+        if self.reward.first == "by_epoch":
+            per_side = max(1, self.epochs // n)
+            return np.minimum(np.asarray(epochs) // per_side, n - 1).astype(np.int64)
+        return np.array([int(rng.integers(n)) for rng in rngs], dtype=np.int64)
+
+    def side(self, first: np.ndarray, trial: int) -> np.ndarray:
+        """``(P,)`` the reward alternative during ``trial`` (0-based)."""
+        if self.reward is None or self.reward.switch_after is None:
+            return first
+        n = len(self.reward.zones)
+        return (first + trial // self.reward.switch_after) % n
+
+    def apply_zones(self, world: World, side: np.ndarray, trial: int) -> None:
+        """Enable the reward (and poison) zone of each entry's side for ``trial``."""
+        if self.reward is not None:
+            for k, name in enumerate(self.reward.zones):
+                world.set_zone_enabled(name, side == k)
+        if self.poison is not None:
+            on = trial + 1 >= self.poison.from_trial
+            for k, name in enumerate(self.poison.zones):
+                world.set_zone_enabled(name, (side == k) & on)
+
+
+def single_trial(steps: int) -> TrialPlan:
+    """A plain episode: one trial of ``steps``, nothing switched."""
+    return TrialPlan((int(steps),))
+
+
+class EpisodeTask(Protocol):
+    """What :func:`play` drives (:class:`evosub.worlds.tasks.Task` and its kin)."""
+
+    needs_objects: bool
+
+    def start_trial(self, trial: int, side: np.ndarray) -> None: ...
+
+    def step(self, obs: dict, commands: dict, events: dict, objects: np.ndarray | None) -> None: ...
+
+    def end_trial(self, trial: int) -> None: ...
+
+    def done(self) -> np.ndarray:
+        """``(P,)``: nothing can change the entry's fitness before the next trial starts."""
+        ...
+
+
+def episode_streams(seeds: Sequence[Seed]) -> tuple[list, list, list]:
+    """Per entry: the world's seed, the controller's generator, the schedule's generator."""
+    sequences = [s if isinstance(s, np.random.SeedSequence) else np.random.SeedSequence(s)
+                 for s in seeds]
+    triples = [s.spawn(3) for s in sequences]
+    return ([w for w, _, _ in triples], [np.random.default_rng(c) for _, c, _ in triples],
+            [np.random.default_rng(p) for _, _, p in triples])
+
+
+def robot_view(obs: dict[str, np.ndarray], robot: int = 0) -> dict[str, np.ndarray]:
+    """One robot's channels, ``(P, width)``, from the world's ``(P, robots, width)``."""
+    return {k: v[:, robot] for k, v in obs.items()}
+
+
+def play(
+    world: World,
+    controller: Policy,
+    seeds: Sequence[Seed],
+    plan: TrialPlan,
+    epochs: Sequence[int] | None = None,
+    task: EpisodeTask | None = None,
+    on_step: StepHook | None = None,
+    on_trial: TrialHook | None = None,
+    after_step: Callable[[], None] | None = None,
+) -> dict[str, np.ndarray]:
+    """Play one epoch per entry (``seeds[k]``, epoch index ``epochs[k]``); see the module doc.
+
+    ``on_step(t, obs, commands)`` sees every observation and the commands that led to it, ``t``
+    counted over the epoch; ``on_trial(trial, side)`` runs after each trial's set-up;
+    ``after_step()`` right after each world step (the controller's info is then current).
+    With a task, a trial stops early once ``task.done()`` holds for every entry: nothing can
+    change any fitness in it any more (every battery empty off a charger; every robot killed
+    by poison, which the task keeps done for the rest of the epoch). Returns the last
+    observation.
+    """
+    batch = len(seeds)
+    world_seeds, rngs, schedule_rngs = episode_streams(seeds)
+    trial_seeds = [s.spawn(plan.trials - 1) if plan.trials > 1 else [] for s in world_seeds]
+    index = np.zeros(batch, dtype=np.int64) if epochs is None else np.asarray(epochs)
+    first = plan.first_sides(index, schedule_rngs)
+    obs = world.reset(world_seeds)
+    controller.reset(batch, rngs, scope="epoch")
+    t = 0
+    for trial, length in enumerate(plan.trial_steps):
+        if trial > 0:
+            obs = world.reset([s[trial - 1] for s in trial_seeds])
+            controller.reset(np.ones(batch, dtype=bool), scope="episode")
+        side = plan.side(first, trial)
+        if plan.reward is not None or plan.poison is not None:
+            plan.apply_zones(world, side, trial)
+            obs = world.observations()  # the floor as the switched zones make it
+        if task is not None:
+            task.start_trial(trial, side)
+        if on_trial is not None:
+            on_trial(trial, side)
+        for _ in range(length):
+            if task is not None and task.done().all():
+                break  # nothing can change any fitness in this trial any more
+            commands = controller.step(robot_view(obs))
+            obs = world.step({r: c[:, None] for r, c in commands.items()})
+            if after_step is not None:
+                after_step()
+            if task is not None:
+                events = {k: v[:, 0] for k, v in world.events().items()}
+                objects = world.object_positions() if task.needs_objects else None
+                task.step(robot_view(obs), commands, events, objects)
+            if on_step is not None:
+                on_step(t, obs, commands)
+            t += 1
+        if task is not None:
+            task.end_trial(trial)
+    return obs

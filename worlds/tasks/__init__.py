@@ -1,0 +1,115 @@
+"""Tasks by name: what an experiment's ``task: {name, params}`` scores.
+
+``TASKS`` is the registry (user tasks: ``"package.module:Class"``, a :class:`Task` subclass);
+:func:`task_params` checks a file's parameters against the task's dataclass fields — names,
+types and ranges — once, when the file is read.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import typing
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from evosub.registry import Registry, UnknownNameError
+from evosub.worlds.tasks.balance import BalanceTask, SinglePoleTask
+from evosub.worlds.tasks.base import Bounds, Task, TaskError
+from evosub.worlds.tasks.phi import CollectTask, PhiTask, phi_ceiling_without_recharge
+from evosub.worlds.tasks.reward import RewardEndTask, RewardTimeTask
+
+__all__ = [
+    "TASKS",
+    "BalanceTask",
+    "Bounds",
+    "CollectTask",
+    "PhiTask",
+    "RewardEndTask",
+    "RewardTimeTask",
+    "SinglePoleTask",
+    "Task",
+    "TaskError",
+    "arena_bounds",
+    "make_task",
+    "phi_ceiling_without_recharge",
+    "task_class",
+    "task_params",
+]
+
+TASKS: Registry[type[Task]] = Registry(
+    "task",
+    {
+        "phi": PhiTask,
+        "collect": CollectTask,
+        "reward_time": RewardTimeTask,
+        "reward_end": RewardEndTask,
+        "single_pole": SinglePoleTask,
+        "double_pole": BalanceTask,
+    },
+    base=Task,
+)
+
+_SET_BY_EVALUATOR = ("life",)
+_TYPE_NAMES = {bool: "true or false", int: "an integer", float: "a number", str: "a string"}
+
+
+def task_class(name: str) -> type[Task]:
+    """The task called ``name`` (a :class:`TaskError` listing the known ones if none is)."""
+    try:
+        return TASKS.resolve(name)
+    except (UnknownNameError, ImportError, TypeError) as exc:
+        raise TaskError(str(exc)) from None
+
+
+def task_params(name: str, params: Mapping[str, Any]) -> dict[str, Any]:
+    """Task ``name``'s parameters with every default filled in; a :class:`TaskError` names the
+    first unknown, mistyped or out-of-range one. ``life`` is not a parameter: it is the
+    episode's length."""
+    cls = task_class(name)
+    hints = typing.get_type_hints(cls)
+    fields = {
+        f.name: f for f in dataclasses.fields(cls) if f.init and f.name not in _SET_BY_EVALUATOR
+    }
+    unknown = sorted(set(params) - set(fields))
+    if unknown:
+        raise TaskError(
+            f"task {name!r} has no parameter(s) {', '.join(unknown)} "
+            f"(parameters: {', '.join(fields) or 'none'})"
+        )
+    resolved: dict[str, Any] = {}
+    for key, f in fields.items():
+        value = params.get(key, f.default)
+        kind = hints[key]
+        if kind is float and isinstance(value, int) and not isinstance(value, bool):
+            value = float(value)
+        if kind in _TYPE_NAMES and type(value) is not kind:
+            raise TaskError(f"{name}.{key} must be {_TYPE_NAMES[kind]}, got {value!r}")
+        if kind is float and not np.isfinite(value):
+            raise TaskError(f"{name}.{key} must be a finite number, got {value!r}")
+        resolved[key] = value
+    make_task(name, resolved, life=1)  # the task's own range checks
+    return resolved
+
+
+def make_task(name: str, params: Mapping[str, Any], life: int) -> Task:
+    """Build a task by name with resolved parameters."""
+    cls = task_class(name)
+    try:
+        return cls(life=life, **params)
+    except TypeError as exc:
+        raise TaskError(f"task {name!r}: {exc}") from None
+
+
+def arena_bounds(segments: list[tuple[tuple[float, float], tuple[float, float]]]) -> Bounds:
+    """The bounding box of an arena's wall segments (outside it is "outside the arena")."""
+    if not segments:
+        return (-np.inf, -np.inf, np.inf, np.inf)
+    pts = np.array([p for seg in segments for p in seg], dtype=float)
+    return (
+        float(pts[:, 0].min()),
+        float(pts[:, 1].min()),
+        float(pts[:, 0].max()),
+        float(pts[:, 1].max()),
+    )
