@@ -12,27 +12,30 @@ records it as the worst — a crash must not be averaged away.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable
 
 import numpy as np
+
+from evosub.registry import Registry
+
+from .lookup import lookup
 
 #: Reductions by name. "worst" is the minimum because fitness is maximised; "sum" adds episodes
 #: up where the seed's fitness is a count over all of them (seed 004 §4: trials ended on the
 #: reward, out of 20 over 4 epochs).
-AGGREGATIONS: Mapping[str, Callable[..., np.ndarray]] = {
+AGGREGATIONS: Registry[Callable[..., np.ndarray]] = Registry("fitness aggregation", {
     "mean": np.mean,
     "worst": np.min,
     "sum": np.sum,
-}
+})
 
 
 def reduce_fitness(values: np.ndarray, how: str, axis: int) -> np.ndarray:
     """Reduce one axis by ``"mean"``, ``"worst"`` or ``"sum"``; an unknown name is a clear error."""
-    if how not in AGGREGATIONS:
-        raise ValueError(f"unknown fitness aggregation {how!r}; known: {sorted(AGGREGATIONS)}")
+    reduce = lookup(AGGREGATIONS, how)
     # inf - inf inside a mean is a failed individual, not a reason to warn.
     with np.errstate(invalid="ignore", over="ignore"):
-        return np.asarray(AGGREGATIONS[how](values, axis=axis), dtype=np.float64)
+        return np.asarray(reduce(values, axis=axis), dtype=np.float64)
 
 
 def aggregate_fitness(

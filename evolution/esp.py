@@ -28,17 +28,20 @@ from typing import Any
 
 import numpy as np
 
-from .ga import Champion
-from .rng import SeedLike, make_rng, rng_from_state, rng_state
+from .base import AskTellOptimiser
+from .rng import SeedLike
 from .selection import roulette
-from .stats import GenerationStats, sanitise_fitness, summarise
+from .stats import GenerationStats, SanitisedFitness
 
 STATE_KIND = "evosub.ESP"
 STATE_SCHEMA_VERSION = 1
 
 
-class ESP:
+class ESP(AskTellOptimiser):
     """ESP optimiser, maximising fitness, driven by ``ask()`` / ``tell(fitness)``.
+
+    Order, best ever (the best evaluated network), non-finite fitness and the common state are
+    :class:`~evosub.evolution.base.AskTellOptimiser`'s.
 
     Args:
         segment_sizes: Chromosome length per sub-population, in network parameter order.
@@ -55,6 +58,10 @@ class ESP:
         init_scale: Scale of the initial weights' exponential magnitude.
         weight_cap: Weights are kept in ``[-weight_cap, weight_cap]`` (seed 000: 1).
     """
+
+    STATE_KIND = STATE_KIND
+    STATE_LABEL = "ESP"
+    STATE_SCHEMA_VERSION = STATE_SCHEMA_VERSION
 
     def __init__(
         self,
@@ -95,14 +102,10 @@ class ESP:
         self.outsider_scale = float(outsider_scale)
         self.init_scale = float(init_scale)
         self.weight_cap = float(weight_cap)
-        self.rng = make_rng(rng)
+        super().__init__(rng)
         self.subpops = [self._initial(size) for size in self.segment_sizes]
         self.member_fitness: list[np.ndarray] | None = None
         self._assignment = np.zeros((0, len(self.segment_sizes)), dtype=np.int64)
-        self._generation = 0
-        self._pending = False
-        self._total_evaluations = 0
-        self._champion: Champion | None = None
 
     # ------------------------------------------------------------------ properties
     @property
@@ -116,95 +119,53 @@ class ESP:
         return self.population_size * self.trials
 
     @property
-    def generation(self) -> int:
-        """Generations told so far."""
-        return self._generation
-
-    @property
-    def pending(self) -> bool:
-        """True between an ``ask`` and its ``tell``."""
-        return self._pending
-
-    @property
-    def total_evaluations(self) -> int:
-        """Network evaluations told since the start."""
-        return self._total_evaluations
+    def n_asked(self) -> int:
+        """Networks per ``ask``: :attr:`n_networks`."""
+        return self.n_networks
 
     @property
     def assignment(self) -> np.ndarray:
         """``(n_networks, S)``: the member of each sub-population in each asked network."""
         return self._assignment.copy()
 
-    @property
-    def champion(self) -> Champion | None:
-        """The best evaluated network so far (first found wins ties), or None."""
-        if self._champion is None:
-            return None
-        return Champion(self._champion.genes.copy(), self._champion.fitness)
-
-    def best_network(self) -> np.ndarray:
-        """The network of every sub-population's best member by its last credited fitness."""
-        if self.member_fitness is None:
-            raise RuntimeError("no generation told yet")
-        best = [int(np.argmax(f)) for f in self.member_fitness]
-        return np.concatenate([sp[i] for sp, i in zip(self.subpops, best, strict=True)])
-
     # ------------------------------------------------------------------ ask / tell
-    def ask(self) -> np.ndarray:
-        """Networks to evaluate, ``(n_networks, n_params)``.
-
-        Raises:
-            RuntimeError: if the previous ask has not been told.
-        """
-        if self._pending:
-            raise RuntimeError("ask() called twice without tell()")
+    def _ask(self) -> np.ndarray:
+        """Networks ``(n_networks, n_params)``: per round, a permutation per sub-population."""
         n, s = self.population_size, len(self.segment_sizes)
         assign = np.empty((self.trials, n, s), dtype=np.int64)
         for r in range(self.trials):
             for k in range(s):
                 assign[r, :, k] = self.rng.permutation(n)
         self._assignment = assign.reshape(self.n_networks, s)
-        self._pending = True
         return self._assemble(self._assignment)
 
     def _assemble(self, assignment: np.ndarray) -> np.ndarray:
         parts = [sp[assignment[:, k]] for k, sp in enumerate(self.subpops)]
         return np.concatenate(parts, axis=1)
 
-    def tell(self, fitness: np.ndarray | Sequence[float], info: Any = None) -> GenerationStats:
-        """Credit every member with the mean fitness of its networks, then breed.
+    def _genes_of(self, index: int) -> np.ndarray:
+        return self._assemble(self._assignment[index : index + 1])[0]
 
-        Args:
-            fitness: ``(n_networks,)`` values, higher is better; NaN/inf mark failures.
-            info: Unused; the common ask/tell signature.
-        """
+    def _learn(self, fitness: SanitisedFitness, info: Any) -> None:
+        """Credit every member with the mean fitness of its networks, then breed."""
         del info
-        stats = self._credit(fitness)
+        self._credit_members(fitness)
         self._breed(None)
-        return stats
 
     def _credit(self, fitness: np.ndarray | Sequence[float]) -> GenerationStats:
-        if not self._pending:
-            raise RuntimeError("tell() called before ask()")
-        f = np.asarray(fitness, dtype=np.float64)
-        if f.shape != (self.n_networks,):
-            raise ValueError(f"fitness must have shape ({self.n_networks},), got {f.shape}")
-        sane = sanitise_fitness(f, self._generation)
-        self._total_evaluations += f.size
-        if sane.finite.any():
-            cand = np.flatnonzero(sane.finite)
-            best = int(cand[np.argmax(sane.values[cand])])
-            if self._champion is None or sane.values[best] > self._champion.fitness:
-                genes = self._assemble(self._assignment[best : best + 1])[0]
-                self._champion = Champion(genes, float(sane.values[best]))
+        """A ``tell`` in two halves for an :class:`ESPGroup`: ``_credit``, exchange outsiders,
+        then ``_breed(outsiders)`` and ``_advance()``."""
+        sane, stats = self._receive(fitness)
+        self._credit_members(sane)
+        return stats
+
+    def _credit_members(self, fitness: SanitisedFitness) -> None:
         n = self.population_size
         self.member_fitness = [
-            np.bincount(self._assignment[:, k], weights=sane.values, minlength=n)
+            np.bincount(self._assignment[:, k], weights=fitness.values, minlength=n)
             / np.bincount(self._assignment[:, k], minlength=n)
             for k in range(len(self.segment_sizes))
         ]
-        return summarise(sane, self._generation, self._total_evaluations,
-                         None if self._champion is None else self._champion.fitness)
 
     def best_members(self, k: int) -> list[np.ndarray]:
         """The ``k`` best members ``(k, L)`` of each sub-population (by credited fitness)."""
@@ -214,14 +175,13 @@ class ESP:
                 for sp, f in zip(self.subpops, self.member_fitness, strict=True)]
 
     def _breed(self, outsiders: Sequence[np.ndarray] | None) -> None:
-        assert self.member_fitness is not None
+        if self.member_fitness is None:
+            raise RuntimeError("ESP: breeding needs a credited generation")
         new = []
         for k, (sp, f) in enumerate(zip(self.subpops, self.member_fitness, strict=True)):
             given = None if outsiders is None else np.asarray(outsiders[k], dtype=float)
             new.append(self._breed_one(sp, f, given))
         self.subpops = new
-        self._generation += 1
-        self._pending = False
 
     def _breed_one(self, sp: np.ndarray, f: np.ndarray, given: np.ndarray | None) -> np.ndarray:
         n, length = sp.shape
@@ -280,64 +240,43 @@ class ESP:
             "weight_cap": self.weight_cap,
         }
 
-    def state_dict(self) -> dict[str, Any]:
-        """Everything needed to resume bit-identically (float64 arrays under ``"arrays"``)."""
-        champ = self._champion
+    def _state_values(self) -> dict[str, Any]:
+        return {"has_member_fitness": self.member_fitness is not None}
+
+    @classmethod
+    def _extra_state_keys(cls) -> frozenset[str]:
+        return frozenset({"has_member_fitness"})
+
+    def _state_arrays(self) -> dict[str, np.ndarray]:
         arrays = {f"subpop.{k}": sp.copy() for k, sp in enumerate(self.subpops)}
         arrays["assignment"] = self._assignment.astype(np.float64)
-        arrays["champion_genes"] = np.zeros(0) if champ is None else champ.genes.copy()
         for k, f in enumerate(self.member_fitness or []):
             arrays[f"member_fitness.{k}"] = f.copy()
-        return {
-            "schema_version": STATE_SCHEMA_VERSION,
-            "kind": STATE_KIND,
-            "config": self.config(),
-            "generation": self._generation,
-            "pending": self._pending,
-            "total_evaluations": self._total_evaluations,
-            "champion_fitness": None if champ is None else champ.fitness,
-            "has_member_fitness": self.member_fitness is not None,
-            "rng": rng_state(self.rng),
-            "arrays": arrays,
-        }
+        return arrays
 
-    def load_state_dict(self, state: Mapping[str, Any]) -> None:
-        """Restore a :meth:`state_dict` into an ESP with the same configuration.
+    def _checked_best_genes(self, genes: Any) -> np.ndarray:
+        checked = np.array(genes, dtype=np.float64)
+        if checked.shape != (self.n_params,):
+            raise ValueError(f"ESP state: champion genes have shape {checked.shape}")
+        return checked
 
-        Raises:
-            ValueError: for another kind or version, or the first setting that differs.
-        """
-        if not isinstance(state, Mapping) or state.get("kind") != STATE_KIND:
-            raise ValueError("not an ESP state")
-        if state.get("schema_version") != STATE_SCHEMA_VERSION:
-            raise ValueError(f"unknown ESP state schema_version {state.get('schema_version')!r}")
-        mine = self.config()
-        for key, value in mine.items():
-            if state["config"].get(key) != value:
-                raise ValueError(f"ESP state was saved with a different {key!r}: "
-                                 f"{state['config'].get(key)!r} != {value!r}")
-        arrays = state["arrays"]
+    def _load_state(self, state: Mapping[str, Any], arrays: Mapping[str, Any]) -> None:
         subpops = []
         for k, size in enumerate(self.segment_sizes):
             sp = np.array(arrays[f"subpop.{k}"], dtype=np.float64)
             if sp.shape != (self.population_size, size):
                 raise ValueError(f"ESP state: sub-population {k} has shape {sp.shape}")
             subpops.append(sp)
-        self.subpops = subpops
-        self._assignment = np.asarray(arrays["assignment"]).astype(np.int64).reshape(
+        assignment = np.asarray(arrays["assignment"]).astype(np.int64).reshape(
             -1, len(self.segment_sizes))
-        fit = state["champion_fitness"]
-        self._champion = None if fit is None else Champion(
-            np.array(arrays["champion_genes"], dtype=np.float64), float(fit))
-        self.member_fitness = (
+        member_fitness = (
             [np.array(arrays[f"member_fitness.{k}"], dtype=np.float64)
              for k in range(len(self.segment_sizes))]
             if state["has_member_fitness"] else None
         )
-        self._generation = int(state["generation"])
-        self._pending = bool(state["pending"])
-        self._total_evaluations = int(state["total_evaluations"])
-        self.rng = rng_from_state(state["rng"])
+        self.subpops = subpops
+        self._assignment = assignment
+        self.member_fitness = member_fitness
 
     @classmethod
     def from_state_dict(cls, state: Mapping[str, Any]) -> ESP:

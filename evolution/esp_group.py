@@ -96,6 +96,7 @@ class ESPGroup:
         ]
         for m, g in zip(self.members, given, strict=True):
             m._breed(g)
+            m._advance()
         return stats
 
     def state_dict(self) -> dict[str, Any]:

@@ -15,16 +15,16 @@ operator honours the layout's mask.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from evosub.genomes import GenomeLayout
 
-from .rng import SeedLike, make_rng, rng_from_state, rng_state
+from .base import AskTellOptimiser
+from .rng import SeedLike
 from .selection import Selection, make_selection
-from .stats import GenerationStats, sanitise_fitness, summarise
+from .stats import SanitisedFitness
 from .variation import check_crossover, check_mutations, default_mutations, vary
 
 #: Version of the dict written by :meth:`GeneticAlgorithm.state_dict`.
@@ -32,42 +32,15 @@ STATE_SCHEMA_VERSION = 1
 STATE_KIND = "evosub.GeneticAlgorithm"
 
 
-@dataclass(frozen=True, eq=False)
-class Champion:
-    """The best genome seen so far and its (finite) fitness."""
-
-    genes: np.ndarray
-    fitness: float
-
-
-def _check_state(state: Any) -> None:
-    if not isinstance(state, Mapping):
-        raise ValueError(f"GA state must be a mapping, got {type(state).__name__}")
-    if state.get("kind") != STATE_KIND:
-        raise ValueError(f"not a GA state: kind is {state.get('kind')!r}")
-    if state.get("schema_version") != STATE_SCHEMA_VERSION:
-        raise ValueError(
-            f"unknown GA state schema_version {state.get('schema_version')!r}; "
-            f"this evosub reads {STATE_SCHEMA_VERSION}"
-        )
-    missing = {
-        "config", "generation", "pending", "total_evaluations", "champion_fitness", "rng",
-        "arrays",
-    } - set(state)
-    if missing:
-        raise ValueError(f"GA state: missing key(s) {sorted(missing)}")
-    if not isinstance(state["config"], Mapping) or not isinstance(state["arrays"], Mapping):
-        raise ValueError("GA state: 'config' and 'arrays' must be mappings")
-    if "population" not in state["arrays"] or "champion_genes" not in state["arrays"]:
-        raise ValueError("GA state: 'arrays' needs 'population' and 'champion_genes'")
-
-
-class GeneticAlgorithm:
+class GeneticAlgorithm(AskTellOptimiser):
     """Generational GA, maximising fitness, driven by ``ask()`` / ``tell(fitness)``.
 
     Defaults follow seed 004 §3 (truncation: best 20 make 5 copies; elitism 1; single-point
     crossover with probability 0.04; bit mutation 0.02 per bit), with Gaussian mutation (rate 0.1,
     sigma 0.1 of the range) added for real genes when ``mutations`` is not given.
+
+    Order, best ever (:class:`~evosub.evolution.base.BestEver`), non-finite fitness and the
+    common state are :class:`~evosub.evolution.base.AskTellOptimiser`'s.
 
     Args:
         layout: The genome layout; its mask decides which genes may vary.
@@ -83,6 +56,10 @@ class GeneticAlgorithm:
         initial_population: ``(population_size, layout.size)`` to start from, e.g. a previous
             stage's population carried over with ``extend_population``; random if omitted.
     """
+
+    STATE_KIND = STATE_KIND
+    STATE_LABEL = "GA"
+    STATE_SCHEMA_VERSION = STATE_SCHEMA_VERSION
 
     def __init__(
         self,
@@ -125,105 +102,34 @@ class GeneticAlgorithm:
             self._selection_name = selection
             self.selection_params = dict(selection_params or {})
             self._select = make_selection(selection, self.selection_params)
-        self.rng = make_rng(rng)
+        super().__init__(rng)
         if initial_population is None:
             self._population = layout.random(self.rng, self.population_size)
         else:
             self._population = self._checked_population(initial_population)
-        self._generation = 0
-        self._pending = False
-        self._total_evaluations = 0
-        self._champion: Champion | None = None
 
-    # ------------------------------------------------------------------------ properties
+    # ------------------------------------------------------------------------ ask / tell
 
     @property
-    def generation(self) -> int:
-        """Generations told so far (the index of the population the next ``ask`` returns)."""
-        return self._generation
-
-    @property
-    def pending(self) -> bool:
-        """True between an ``ask`` and its ``tell``."""
-        return self._pending
+    def n_asked(self) -> int:
+        """Individuals per generation."""
+        return self.population_size
 
     @property
     def population(self) -> np.ndarray:
         """A copy of the current population (the one ``ask`` returns or returned)."""
         return self._population.copy()
 
-    @property
-    def champion(self) -> Champion | None:
-        """Best genes ever told with a finite fitness (first found wins ties), or None."""
-        if self._champion is None:
-            return None
-        return Champion(self._champion.genes.copy(), self._champion.fitness)
-
-    @property
-    def total_evaluations(self) -> int:
-        """Fitness values told since the start of the run."""
-        return self._total_evaluations
-
-    # ------------------------------------------------------------------------ ask / tell
-
-    def ask(self) -> np.ndarray:
-        """The population to evaluate next, ``(population_size, layout.size)``.
-
-        Raises:
-            RuntimeError: if the previous ask has not been told yet.
-        """
-        if self._pending:
-            raise RuntimeError(
-                f"ask() called twice without tell(): generation {self._generation} is still "
-                "waiting for its fitness"
-            )
-        self._pending = True
+    def _ask(self) -> np.ndarray:
         return self._population.copy()
 
-    def tell(self, fitness: np.ndarray | Sequence[float], info: Any = None) -> GenerationStats:
-        """Report the fitness of the asked population and breed the next one.
+    def _genes_of(self, index: int) -> np.ndarray:
+        return self._population[index].copy()
 
-        Args:
-            fitness: ``(population_size,)`` values, higher is better; NaN/inf mark failures.
-            info: Optional evaluation details; the GA does not use them (the argument exists so
-                every optimiser shares one ask/tell signature).
-
-        Returns:
-            The statistics of the generation just evaluated.
-
-        Raises:
-            RuntimeError: if there was no ``ask`` to answer.
-            ValueError: if ``fitness`` has the wrong shape or is not numeric.
-        """
+    def _learn(self, fitness: SanitisedFitness, info: Any) -> None:
+        """One generation: elites, selection among the finite, crossover, mutation."""
         del info
-        if not self._pending:
-            raise RuntimeError("tell() called before ask(): there is no population to score")
-        try:
-            f = np.asarray(fitness, dtype=np.float64)
-        except (TypeError, ValueError) as exc:
-            raise ValueError(f"fitness must be numeric: {exc}") from None
-        if f.shape != (self.population_size,):
-            raise ValueError(
-                f"fitness must have shape ({self.population_size},), got {np.shape(fitness)}"
-            )
-        sane = sanitise_fitness(f, self._generation)
-        self._total_evaluations += f.size
-        if sane.finite.any():
-            cand = np.flatnonzero(sane.finite)
-            best = int(cand[np.argmax(sane.values[cand])])
-            best_f = float(sane.values[best])
-            if self._champion is None or best_f > self._champion.fitness:
-                self._champion = Champion(self._population[best].copy(), best_f)
-        stats = summarise(
-            sane,
-            self._generation,
-            self._total_evaluations,
-            None if self._champion is None else self._champion.fitness,
-        )
-        self._population = self._breed(sane.values, sane.finite)
-        self._generation += 1
-        self._pending = False
-        return stats
+        self._population = self._breed(fitness.values, fitness.finite)
 
     def _breed(self, values: np.ndarray, finite: np.ndarray) -> np.ndarray:
         size = self.population_size
@@ -267,63 +173,32 @@ class GeneticAlgorithm:
             "mutations": [dict(m) for m in self.mutations],
         }
 
-    def state_dict(self) -> dict[str, Any]:
-        """Everything needed to resume bit-identically.
+    def _config_keys_to_compare(self) -> list[str]:
+        # A custom selection callable has no name to compare: the caller vouches for it.
+        keys = list(self.config())
+        return [k for k in keys if not (k == "selection" and self._selection_name is None)]
 
-        Returns:
-            JSON-able values, except under ``"arrays"``: float64 numpy arrays meant for an NPZ
-            file (``allow_pickle=False``). No pickle anywhere.
-        """
-        champ = self._champion
-        return {
-            "schema_version": STATE_SCHEMA_VERSION,
-            "kind": STATE_KIND,
-            "config": self.config(),
-            "generation": self._generation,
-            "pending": self._pending,
-            "total_evaluations": self._total_evaluations,
-            "champion_fitness": None if champ is None else champ.fitness,
-            "rng": rng_state(self.rng),
-            "arrays": {
-                "population": self._population.copy(),
-                "champion_genes": (
-                    np.zeros(0, dtype=np.float64) if champ is None else champ.genes.copy()
-                ),
-            },
-        }
+    def _state_values(self) -> dict[str, Any]:
+        return {}
 
-    def load_state_dict(self, state: Mapping[str, Any]) -> None:
-        """Restore a :meth:`state_dict` into this GA, whose configuration must match it.
+    def _state_arrays(self) -> dict[str, np.ndarray]:
+        return {"population": self._population.copy()}
 
-        Raises:
-            ValueError: naming the unknown version or the first setting that differs.
-        """
-        _check_state(state)
-        mine, theirs = self.config(), state["config"]
-        for key in mine:
-            if key == "selection" and self._selection_name is None:
-                continue  # a custom callable: the caller vouches for it
-            if key not in theirs or theirs[key] != mine[key]:
-                raise ValueError(
-                    f"GA state was saved with a different {key!r}: "
-                    f"{theirs.get(key)!r} != {mine[key]!r}"
-                )
-        arrays = state["arrays"]
-        population = self._checked_population(arrays["population"], "saved population")
-        fitness = state["champion_fitness"]
-        champion = None
-        if fitness is not None:
-            genes = self.layout.validate(np.asarray(arrays["champion_genes"]), "champion genes")
-            if genes.shape != (self.layout.size,):
-                raise ValueError(f"champion genes have shape {genes.shape}")
-            champion = Champion(genes.copy(), float(fitness))
-        rng = rng_from_state(state["rng"])
-        self._population = population
-        self._generation = int(state["generation"])
-        self._pending = bool(state["pending"])
-        self._total_evaluations = int(state["total_evaluations"])
-        self._champion = champion
-        self.rng = rng
+    def _checked_best_genes(self, genes: Any) -> np.ndarray:
+        checked = self.layout.validate(np.asarray(genes), "champion genes")
+        if checked.shape != (self.layout.size,):
+            raise ValueError(f"champion genes have shape {checked.shape}")
+        return np.array(checked, dtype=np.float64, copy=True)
+
+    def _load_state(self, state: Mapping[str, Any], arrays: Mapping[str, Any]) -> None:
+        self._population = self._checked_population(arrays["population"], "saved population")
+
+    @classmethod
+    def check_state(cls, state: Any) -> None:
+        """As the base, and the population must be there."""
+        super().check_state(state)
+        if "population" not in state["arrays"]:
+            raise ValueError("GA state: 'arrays' needs 'population' and 'champion_genes'")
 
     @classmethod
     def from_state_dict(
@@ -335,7 +210,7 @@ class GeneticAlgorithm:
             state: The saved state.
             selection: Required only when the state was saved with a custom selection callable.
         """
-        _check_state(state)
+        cls.check_state(state)
         cfg = state["config"]
         missing = {
             "layout", "population_size", "selection", "selection_params", "elitism", "crossover",

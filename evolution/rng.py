@@ -12,15 +12,18 @@ from typing import Any
 
 import numpy as np
 
+from evosub.registry import Registry
+
 #: Bit generators a saved state may name. Explicit, so loading a state never looks up an
-#: arbitrary attribute of ``numpy.random``.
-BIT_GENERATORS: Mapping[str, type[np.random.BitGenerator]] = {
+#: arbitrary attribute of ``numpy.random`` — and never ``resolve``s a class path: a name read
+#: from a checkpoint must not import anything.
+BIT_GENERATORS: Registry[type[np.random.BitGenerator]] = Registry("bit generator", {
     "PCG64": np.random.PCG64,
     "PCG64DXSM": np.random.PCG64DXSM,
     "MT19937": np.random.MT19937,
     "Philox": np.random.Philox,
     "SFC64": np.random.SFC64,
-}
+})
 
 SeedLike = int | np.random.SeedSequence | np.random.Generator
 

@@ -18,6 +18,10 @@ from typing import Any
 
 import numpy as np
 
+from evosub.registry import Registry
+
+from .lookup import lookup
+
 Selection = Callable[[np.ndarray, int, np.random.Generator], np.ndarray]
 
 
@@ -149,14 +153,15 @@ def tournament(
     return contestants[np.arange(int(n)), winner]
 
 
-#: Selection schemes by name (constant; user schemes are passed as callables).
-SELECTIONS: Mapping[str, Callable[..., np.ndarray]] = {
+#: Selection schemes by name (read-only; a user scheme is passed as a callable or named
+#: ``"package.module:function"``).
+SELECTIONS: Registry[Callable[..., np.ndarray]] = Registry("selection scheme", {
     "roulette": roulette,
     "proportional": proportional,
     "rank": rank,
     "truncation": truncation,
     "tournament": tournament,
-}
+})
 
 
 def make_selection(name: str, params: Mapping[str, Any] | None = None) -> Selection:
@@ -165,9 +170,7 @@ def make_selection(name: str, params: Mapping[str, Any] | None = None) -> Select
     Why early: a typo in an experiment file should fail when the run starts, not at the first
     ``tell`` after an hour of evaluations.
     """
-    if name not in SELECTIONS:
-        raise ValueError(f"unknown selection scheme {name!r}; known: {sorted(SELECTIONS)}")
-    func = SELECTIONS[name]
+    func = lookup(SELECTIONS, name)
     params = dict(params or {})
     sig = inspect.signature(func)
     allowed = [p for p in sig.parameters.values() if p.kind is inspect.Parameter.KEYWORD_ONLY]

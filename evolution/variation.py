@@ -15,6 +15,8 @@ import numpy as np
 
 from evosub.genomes import CROSSOVERS, MUTATIONS, GenomeLayout
 
+from .lookup import lookup
+
 
 def keyword_params(func: Callable[..., Any]) -> set[str]:
     """An operator's tunable keyword-only parameters (``mask`` is the caller's, not a setting)."""
@@ -50,10 +52,9 @@ def check_mutations(mutations: Sequence[Mapping[str, Any]]) -> list[dict[str, An
         if not isinstance(spec, Mapping) or "kind" not in spec:
             raise ValueError(f"mutation #{i} must be a mapping with a 'kind', got {spec!r}")
         kind = spec["kind"]
-        if kind not in MUTATIONS:
-            raise ValueError(f"mutation #{i}: unknown kind {kind!r}; known: {sorted(MUTATIONS)}")
+        operator = lookup(MUTATIONS, kind, f"mutation #{i}: ")
         params = {k: v for k, v in spec.items() if k != "kind"}
-        accepted = keyword_params(MUTATIONS[kind])
+        accepted = keyword_params(operator)
         unknown = set(params) - accepted
         if unknown:
             raise ValueError(
@@ -70,13 +71,12 @@ def check_crossover(
     crossover: str | None, prob: float, params: Mapping[str, Any] | None
 ) -> tuple[float, dict[str, Any]]:
     """Validate a crossover kind, its per-pair probability and its extra parameters."""
-    if crossover is not None and crossover not in CROSSOVERS:
-        raise ValueError(f"unknown crossover {crossover!r}; known: {sorted(CROSSOVERS)}")
+    operator = None if crossover is None else lookup(CROSSOVERS, crossover)
     if not 0.0 <= float(prob) <= 1.0:
         raise ValueError(f"crossover_prob must be in [0, 1], got {prob}")
     extra = dict(params or {})
-    if crossover is not None:
-        unknown = set(extra) - (keyword_params(CROSSOVERS[crossover]) - {"prob"})
+    if operator is not None:
+        unknown = set(extra) - (keyword_params(operator) - {"prob"})
         if unknown:
             raise ValueError(f"crossover {crossover!r}: unknown parameter(s) {sorted(unknown)}")
     return float(prob), extra
@@ -101,9 +101,10 @@ def vary(
     pairs = offspring.shape[0] // 2
     if crossover is not None and pairs:
         a, b = offspring[0 : 2 * pairs : 2], offspring[1 : 2 * pairs : 2]
-        c, d = CROSSOVERS[crossover](a, b, layout, rng, prob=crossover_prob, **crossover_params)
+        cross = lookup(CROSSOVERS, crossover)
+        c, d = cross(a, b, layout, rng, prob=crossover_prob, **crossover_params)
         offspring[0 : 2 * pairs : 2], offspring[1 : 2 * pairs : 2] = c, d
     for spec in mutations:
         params = {k: v for k, v in spec.items() if k != "kind"}
-        offspring = MUTATIONS[spec["kind"]](offspring, layout, rng, **params)
+        offspring = lookup(MUTATIONS, spec["kind"])(offspring, layout, rng, **params)
     return offspring

@@ -31,7 +31,7 @@ import numpy as np
 
 from evosub.arbitration import Controller
 from evosub.evaluate import EvalSetup, Evaluator, make_backend, stage_controller
-from evosub.evolution import GeneticAlgorithm, aggregate_fitness
+from evosub.evolution import ESP, OPTIMISERS, GeneticAlgorithm, aggregate_fitness
 from evosub.experiment import Experiment, ExperimentSpec, check_experiment
 from evosub.fitplot import fitness_png
 from evosub.genome_map import GenomeMap, stage_maps
@@ -110,12 +110,15 @@ def load_run_experiment(folder: RunFolder) -> Experiment:
 
 def _make_ga(experiment: AnyExperiment, gmap: GenomeMap, stage: int, previous: Optimiser | None
              ) -> Optimiser:
-    """The stage's optimiser: the GA, or ESP (``evolution.optimiser``)."""
+    """The stage's optimiser: ``OPTIMISERS[evolution.optimiser]``, a GA or ESP."""
     spec = experiment.spec
     ev = spec.evolution
     ga_seed, genes_seed = np.random.SeedSequence([ev.seed, STAGE_TAG, stage]).spawn(2)
-    if ev.optimiser == "esp":
-        return make_esp(spec.architecture, ev.esp, gmap, experiment.source, ga_seed)
+    cls = OPTIMISERS.resolve(ev.optimiser)
+    if issubclass(cls, ESP):  # ESP evolves networks: evosub.optimisers puts them into genomes
+        return make_esp(spec.architecture, ev.esp, gmap, experiment.source, ga_seed, cls)
+    if not issubclass(cls, GeneticAlgorithm):
+        raise TypeError(f"optimiser {ev.optimiser!r}: a run builds a GA or an ESP, not {cls}")
     initial = None
     if isinstance(previous, GeneticAlgorithm):
         start = spec.stages[stage].start
@@ -126,7 +129,7 @@ def _make_ga(experiment: AnyExperiment, gmap: GenomeMap, stage: int, previous: O
             old = previous.population
         initial = extend_population(previous.layout, gmap.layout, old,
                                     np.random.default_rng(genes_seed), n=ev.population)
-    return GeneticAlgorithm(
+    return cls(
         gmap.layout, ev.population, np.random.default_rng(ga_seed),
         selection=ev.selection, selection_params=ev.selection_params, elitism=ev.elitism,
         crossover=ev.crossover, crossover_prob=ev.crossover_prob,

@@ -33,7 +33,7 @@ import numpy as np
 
 from evosub.architecture import ArchitectureSpec, _build_module, _install_params
 from evosub.behaviours.gen_esp import ESPGenerator
-from evosub.evolution import ESP, Champion, ESPGroup, GenerationStats
+from evosub.evolution import ESP, OPTIMISERS, BestEver, ESPGroup, GenerationStats
 from evosub.evolve_spec import ESPSpec
 from evosub.genome_map import GenomeMap, hand_set_genes, stage_maps
 from evosub.genomes import GenomeLayout, Segment
@@ -53,7 +53,7 @@ class Optimiser(Protocol):
     def generation(self) -> int: ...
 
     @property
-    def champion(self) -> Champion | None: ...
+    def champion(self) -> BestEver | None: ...
 
     @property
     def total_evaluations(self) -> int: ...
@@ -134,7 +134,7 @@ def optimiser_problems(spec: ExperimentSpec) -> list[tuple[tuple, str]]:
     Checked when the file is loaded, because a mistake must fail before the first generation.
     """
     ev = spec.evolution
-    if ev.optimiser != "esp":
+    if not issubclass(OPTIMISERS.resolve(ev.optimiser), ESP):
         return []
     problems: list[tuple[tuple, str]] = []
     if len(spec.stages) > 1:
@@ -211,10 +211,12 @@ class ESPOptimiser:
         modules: The ESP modules, in architecture order.
         settings: The ``evolution.esp`` section.
         seed: Root of the members' random streams (one child per module).
+        esp_class: The members' class (``OPTIMISERS[evolution.optimiser]``).
     """
 
     def __init__(self, layout: GenomeLayout, fixed: np.ndarray, modules: Sequence[ESPModule],
-                 settings: ESPSpec, seed: np.random.SeedSequence) -> None:
+                 settings: ESPSpec, seed: np.random.SeedSequence,
+                 esp_class: type[ESP] = ESP) -> None:
         if not modules:
             raise ValueError("ESP needs at least one ESP module")
         self.layout = layout
@@ -222,7 +224,7 @@ class ESPOptimiser:
         self.modules = tuple(modules)
         seeds = seed.spawn(len(self.modules))
         self.group = ESPGroup([
-            ESP(m.segment_sizes, settings.population, rng, trials=settings.trials,
+            esp_class(m.segment_sizes, settings.population, rng, trials=settings.trials,
                 elitism=settings.elitism, crossover_prob=settings.crossover_prob,
                 mutation_rate=settings.mutation_rate, mutation_noise=settings.mutation_noise,
                 mutation_scale=settings.mutation_scale, outsiders=settings.outsiders,
@@ -279,13 +281,13 @@ class ESPOptimiser:
         return self.group.tell(np.tile(f, len(self.members)), info)[0]
 
     @property
-    def champion(self) -> Champion | None:
+    def champion(self) -> BestEver | None:
         """The best genome evaluated so far (the members' champions come from the same row)."""
         champs = [m.champion for m in self.members]
         if any(c is None for c in champs):
             return None
         genes = self.genomes([c.genes[None, :] for c in champs if c is not None])[0]
-        return Champion(genes, champs[0].fitness)  # type: ignore[union-attr]
+        return BestEver(genes, champs[0].fitness)  # type: ignore[union-attr]
 
     def state_dict(self) -> dict[str, Any]:
         """The group's state (bit-identical resume) and the fixed genes it writes into."""
@@ -318,8 +320,8 @@ class ESPOptimiser:
 
 
 def make_esp(arch: ArchitectureSpec, settings: ESPSpec, gmap: GenomeMap, source: Source,
-             seed: np.random.SeedSequence) -> ESPOptimiser:
+             seed: np.random.SeedSequence, esp_class: type[ESP] = ESP) -> ESPOptimiser:
     """The ESP optimiser of a (single-stage) experiment's genome map."""
     modules = esp_modules(arch, gmap.layout)
     fixed = fixed_genes(gmap, arch, source, [m.name for m in modules])
-    return ESPOptimiser(gmap.layout, fixed, modules, settings, seed)
+    return ESPOptimiser(gmap.layout, fixed, modules, settings, seed, esp_class)

@@ -1,8 +1,10 @@
 """Segmented, masked, variable-length genomes for evolved behaviour architectures.
 
 A population is one float64 array ``(N, layout.size)``; a :class:`GenomeLayout` gives its columns
-meaning (segments, encodings, mask). Imports numpy and the standard library only, so evolved
-controllers can be decoded anywhere numpy runs (DESIGN.md §1).
+meaning (segments, encodings, mask). Imports numpy, the standard library and the stdlib-only leaf
+:mod:`evosub.registry` only, so evolved controllers can be decoded anywhere numpy runs
+(DESIGN.md §1). Variation operators are found by name in :data:`CROSSOVERS` and
+:data:`MUTATIONS`.
 """
 
 from .layout import GenomeLayout, extend_population

@@ -19,6 +19,8 @@ from collections.abc import Callable
 
 import numpy as np
 
+from evosub.registry import Registry
+
 from .layout import GenomeLayout
 
 
@@ -254,16 +256,17 @@ def gaussian(
 Crossover = Callable[..., tuple[np.ndarray, np.ndarray]]
 Mutation = Callable[..., np.ndarray]
 
-#: Crossover operators by name, for specs and the GA. Constant: extend by passing callables.
-CROSSOVERS: dict[str, Crossover] = {
+#: Crossover operators by name, for specs and the GA (read-only; a user operator is named
+#: ``"package.module:function"`` and has the stock signature).
+CROSSOVERS: Registry[Crossover] = Registry("crossover", {
     "single_point": single_point,
     "multipoint": multipoint,
     "uniform": uniform,
-}
+})
 
-#: Mutation operators by name.
-MUTATIONS: dict[str, Mutation] = {
+#: Mutation operators by name (read-only; user operators by ``"package.module:function"``).
+MUTATIONS: Registry[Mutation] = Registry("mutation", {
     "bit_flip": bit_flip,
     "uniform_replacement": uniform_replacement,
     "gaussian": gaussian,
-}
+})

@@ -3,16 +3,20 @@
 from __future__ import annotations
 
 import ast
+import subprocess
 import sys
 from pathlib import Path
 
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
+# evosub.errors and evosub.registry are stdlib-only leaves (checked below, transitively).
+LEAVES = {"evosub.errors", "evosub.registry"}
 ALLOWED = {
-    "genomes": {"numpy"},
-    "evolution": {"numpy", "evosub.genomes"},
+    "genomes": {"numpy", *LEAVES},
+    "evolution": {"numpy", "evosub.genomes", *LEAVES},
 }
+HEAVY = {"pybullet", "yaml", "matplotlib", "networkx", "numba", "ray", "rclpy"}
 # numpy.random names that do not use hidden global state.
 SAFE_RANDOM = {
     "Generator", "SeedSequence", "BitGenerator", "default_rng",
@@ -62,3 +66,13 @@ def test_no_global_numpy_random_state(package: str) -> None:
             ):
                 where = path.relative_to(ROOT)
                 assert node.attr in SAFE_RANDOM, f"{where} uses np.random.{node.attr}"
+
+
+def test_importing_the_packages_loads_nothing_heavy() -> None:
+    code = (
+        "import sys, evosub.evolution, evosub.genomes; "
+        "print(' '.join(sorted({m.split('.')[0] for m in sys.modules})))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.split()
+    assert not HEAVY & set(out), sorted(HEAVY & set(out))

@@ -242,7 +242,7 @@ def test_same_seed_same_run_different_seed_different_run() -> None:
         ({"crossover": "two_point"}, "unknown crossover"),
         ({"crossover_prob": 1.5}, "crossover_prob"),
         ({"crossover": "uniform", "crossover_params": {"k": 2}}, "unknown parameter"),
-        ({"mutations": [{"kind": "swap", "rate": 0.1}]}, "unknown kind 'swap'"),
+        ({"mutations": [{"kind": "swap", "rate": 0.1}]}, "unknown mutation 'swap'"),
         ({"mutations": [{"kind": "gaussian", "rate": 0.1, "scale": 1}]}, "'scale'"),
         ({"mutations": [{"kind": "bit_flip"}]}, "missing 'rate'"),
         ({"initial_population": np.zeros((9, 64))}, r"shape \(10, 64\)"),
