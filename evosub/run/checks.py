@@ -16,6 +16,7 @@ from evosub.spec.experiment import Experiment
 
 def check_runnable(experiment: Experiment) -> None:
     """Raise the first problem that would stop ``experiment`` from running (a SpecError)."""
+    experiment.make_controller()  # a bad module config is reported at its line, first
     check_optimiser(experiment)
     for stage in range(len(experiment.spec.stages)):
         stage_setup(experiment, stage)

@@ -1,9 +1,10 @@
-"""Each stage's optimiser, picked by ``evolution.optimiser`` from a registry of factories.
+"""Each stage's optimiser, in genome space, picked by ``evolution.optimiser``.
 
-A factory builds the optimiser of one stage of an experiment in genome space (ask genomes of the
-stage's layout, tell their fitness): ``ga`` the genetic algorithm over whole genomes, ``esp``
-Enforced Sub-Populations over the ESP modules' networks (:mod:`evosub.run.esp`). A later stage's
-GA starts from the previous stage's champion or final population, the new genes random.
+The name is looked up in :data:`evosub.evolution.OPTIMISERS`; what the class is decides how a
+run builds it: a :class:`~evosub.evolution.GeneticAlgorithm` (or subclass) works on the stage's
+genomes directly, and a later stage's GA starts from the previous stage's champion or final
+population, the new genes random; an :class:`~evosub.evolution.ESP` (or subclass) evolves the
+ESP modules' networks, which :mod:`evosub.run.esp` writes into genomes.
 
 Seeds: each stage's optimiser and its new random genes draw from
 ``SeedSequence([run_seed, 2**32 - 1, stage])``, apart from every episode seed.
@@ -15,9 +16,8 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from evosub.evolution import GeneticAlgorithm
+from evosub.evolution import ESP, OPTIMISERS, GeneticAlgorithm
 from evosub.genomes import extend_population
-from evosub.registry import Registry
 from evosub.run.esp import make_esp
 from evosub.run.genome_map import GenomeMap
 from evosub.spec.experiment import Experiment
@@ -43,18 +43,8 @@ class Optimiser(Protocol):
     def load_state_dict(self, state: Any) -> None: ...
 
 
-class OptimiserFactory(Protocol):
-    def __call__(
-        self,
-        experiment: Experiment,
-        gmap: GenomeMap,
-        stage: int,
-        previous: Optimiser | None,
-        seeds: tuple[np.random.SeedSequence, np.random.SeedSequence],
-    ) -> Optimiser: ...
-
-
 def make_ga(
+    cls: type[GeneticAlgorithm],
     experiment: Experiment,
     gmap: GenomeMap,
     stage: int,
@@ -75,7 +65,7 @@ def make_ga(
         initial = extend_population(
             previous.layout, gmap.layout, old, np.random.default_rng(genes_seed), n=ev.population
         )
-    return GeneticAlgorithm(
+    return cls(
         gmap.layout,
         ev.population,
         np.random.default_rng(ga_seed),
@@ -90,29 +80,16 @@ def make_ga(
     )
 
 
-def make_esp_optimiser(
-    experiment: Experiment,
-    gmap: GenomeMap,
-    stage: int,
-    previous: Optimiser | None,
-    seeds: tuple[np.random.SeedSequence, np.random.SeedSequence],
-) -> Optimiser:
-    """ESP over the ESP modules of a single-stage experiment."""
-    del stage, previous
-    spec = experiment.spec
-    return make_esp(spec.architecture, spec.evolution.esp, gmap, experiment.source, seeds[0])
-
-
-OPTIMISERS: Registry[OptimiserFactory] = Registry(
-    "optimiser", {"ga": make_ga, "esp": make_esp_optimiser}
-)
-
-
 def make_optimiser(
     experiment: Experiment, gmap: GenomeMap, stage: int, previous: Optimiser | None
 ) -> Optimiser:
     """The optimiser of ``stage`` (``evolution.optimiser``), seeded for that stage."""
     ev = experiment.spec.evolution
     ga_seed, genes_seed = np.random.SeedSequence([ev.seed, STAGE_TAG, stage]).spawn(2)
-    factory = OPTIMISERS.resolve(ev.optimiser)
-    return factory(experiment, gmap, stage, previous, (ga_seed, genes_seed))
+    cls = OPTIMISERS.resolve(ev.optimiser)
+    if issubclass(cls, ESP):
+        spec = experiment.spec
+        return make_esp(spec.architecture, ev.esp, gmap, experiment.source, ga_seed, cls)
+    if issubclass(cls, GeneticAlgorithm):
+        return make_ga(cls, experiment, gmap, stage, previous, (ga_seed, genes_seed))
+    raise TypeError(f"optimiser {ev.optimiser!r}: a run builds a GA or an ESP, not {cls}")

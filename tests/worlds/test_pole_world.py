@@ -62,18 +62,24 @@ def test_batch_equals_one_by_one_and_observations():
     assert task.reset(2).shape == (2, 3)
 
 
-def test_imports_with_numpy_alone():
-    """The file itself needs numpy only (``evosub.worlds``' package init loads pybullet)."""
+def test_the_pole_world_runs_without_pybullet():
+    """The cart-pole, its task and the episode runner need numpy only."""
     code = (
         "import sys; sys.modules['pybullet'] = None\n"
-        "import importlib.util, pathlib\n"
-        "spec = importlib.util.spec_from_file_location('pole', sys.argv[1])\n"
-        "m = importlib.util.module_from_spec(spec); sys.modules['pole'] = m\n"
-        "spec.loader.exec_module(m)\n"
-        "print(m.balance(m.single_pole(), lambda o: o[:, 2] * 0, 2, 50).tolist())\n"
+        "import numpy as np\n"
+        "from evosub.worlds.pole import PoleWorld, single_pole\n"
+        "from evosub.worlds.tasks import make_task\n"
+        "world = PoleWorld(single_pole(max_steps=50), 2)\n"
+        "task = make_task('single_pole', {'max_steps': 50}, life=50)\n"
+        "task.reset(2)\n"
+        "world.reset([0, 1])\n"
+        "for _ in range(50):\n"
+        "    world.step({'force': np.zeros((2, 1, 1))})\n"
+        "    task.step({}, {}, {k: v[:, 0] for k, v in world.events().items()})\n"
+        "print(task.fitness().tolist(), 'pybullet' in sys.modules and sys.modules['pybullet'])\n"
     )
-    import evosub.worlds.pole as pole
-
-    res = subprocess.run([sys.executable, "-c", code, pole.__file__], capture_output=True,
-                         text=True, timeout=60)
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert res.returncode == 0, res.stderr
+    steps, loaded = res.stdout.split("]")
+    assert 0 < float(steps.strip("[").split(",")[0]) < 50 and loaded.strip() == "None"
+
