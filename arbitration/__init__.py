@@ -11,9 +11,14 @@ from evosub.arbitration.arbitrate import (
     outranks,
     transitive_closure,
 )
-from evosub.arbitration.controller import ChannelError, Controller, StepInfo
+from evosub.arbitration.controller import (
+    ChannelError,
+    Controller,
+    StepInfo,
+    controller_from_dict,
+)
+from evosub.arbitration.controller_json import SCHEMA, controller_to_dict
 from evosub.arbitration.graph import LinkSpec, links_to_matrix, matrix_to_graph
-from evosub.arbitration.serialize import SCHEMA, controller_from_dict, controller_to_dict
 from evosub.arbitration.timeslice import TimeSliceState, apply_time_slices
 
 __all__ = [

@@ -30,6 +30,7 @@ import networkx as nx
 import numpy as np
 
 from evosub.arbitration.arbitrate import arbitrate_details
+from evosub.arbitration.controller_json import controller_to_dict, decode_controller
 from evosub.arbitration.graph import LinkSpec, links_to_matrix, matrix_to_graph
 from evosub.arbitration.timeslice import TimeSliceState
 from evosub.behaviours import ACTIVE_THRESHOLD, RESOURCES, SENSOR_WIDTHS, Module, RngLike
@@ -325,14 +326,28 @@ class Controller:
 
     # ------------------------------------------------------------------ serialisation
     def to_dict(self, entry: int = 0) -> dict[str, Any]:
-        """JSON-able description of the architecture, parameters of batch entry ``entry``."""
-        from evosub.arbitration.serialize import controller_to_dict
-
+        """JSON-able description of the architecture, parameters of batch entry ``entry``
+        (:mod:`evosub.arbitration.controller_json`)."""
         return controller_to_dict(self, entry)
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> Controller:
-        """Rebuild a controller saved by :meth:`to_dict` (numpy + networkx only)."""
-        from evosub.arbitration.serialize import controller_from_dict
+        """Rebuild a controller saved by :meth:`to_dict` (numpy + networkx only).
 
-        return controller_from_dict(data)
+        Raises:
+            ValueError: for an unknown schema version.
+        """
+        parts = decode_controller(data)
+        return cls(
+            parts.modules,
+            parts.links,
+            sensors=parts.sensors,
+            resources=parts.resources,
+            weighted=parts.weighted,
+            threshold=parts.threshold,
+        )
+
+
+def controller_from_dict(data: Mapping[str, Any]) -> Controller:
+    """A controller saved by :meth:`Controller.to_dict`; same as ``Controller.from_dict``."""
+    return Controller.from_dict(data)

@@ -1,7 +1,8 @@
 """Behaviour modules: activation network + behaviour generator (seed 003 fig. 1.15).
 
 The embeddable runtime: numpy only, batched over a leading axis P. See
-:mod:`evosub.behaviours.module` for the two-phase step protocol a Controller drives.
+:mod:`evosub.behaviours.module` for the two-phase step protocol a Controller drives, and
+:mod:`evosub.behaviours.presets` for the stock modules (presets of the generic Module).
 """
 
 from evosub.behaviours.activation import ACTIVE_THRESHOLD, ActivationNetwork, logit, sigmoid
@@ -17,6 +18,14 @@ from evosub.behaviours.channels import (
     sensor_vectors,
 )
 from evosub.behaviours.config import Configurable
+from evosub.behaviours.gen_avoid import ACTIONS, AvoidLearner
+from evosub.behaviours.gen_gripper import GraspFSM, ReleaseFSM
+from evosub.behaviours.gen_identify import IdentifyLearner
+from evosub.behaviours.gen_motion import (
+    AdaptiveWanderGenerator,
+    LightFollowerGenerator,
+    StraightGenerator,
+)
 from evosub.behaviours.generators import (
     ConstantGenerator,
     FreezeGenerator,
@@ -27,33 +36,36 @@ from evosub.behaviours.generators import (
     Scope,
 )
 from evosub.behaviours.geometry import population_vector, steer
+from evosub.behaviours.latch import Latch
 from evosub.behaviours.learning import LearningMode, LearningSwitch, ReinforcementWindow
 from evosub.behaviours.module import Module, ModuleOutput
-from evosub.behaviours.registry import (
-    STOCK_GENERATORS,
+from evosub.behaviours.presets import (
+    AVOID,
+    FOLLOW_LIGHT,
+    GRASP,
+    IDENTIFY,
+    RECHARGE,
+    RELEASE,
     STOCK_MODULES,
+    WANDER,
+    Preset,
     build_module,
-    generator_class,
-    module_class,
+    module_factory,
 )
-from evosub.behaviours.sequence import PhaseMachine, SequenceModule
-from evosub.behaviours.stock_avoid import ACTIONS, Avoid, AvoidLearner
-from evosub.behaviours.stock_gripper import Grasp, GraspFSM, Release, ReleaseFSM
-from evosub.behaviours.stock_identify import Identify, IdentifyLearner
-from evosub.behaviours.stock_motion import (
-    AdaptiveWanderGenerator,
-    FollowLight,
-    LightFollowerGenerator,
-    Recharge,
-    StraightGenerator,
-    Wander,
-)
+from evosub.behaviours.registry import STOCK_GENERATORS, generator_class
+from evosub.behaviours.sequence import PhaseMachine
 from evosub.behaviours.streams import EntryRandom, RngLike
 
 __all__ = [
     "ACTIONS",
     "ACTIVE_THRESHOLD",
+    "AVOID",
+    "FOLLOW_LIGHT",
     "FRONT",
+    "GRASP",
+    "IDENTIFY",
+    "RECHARGE",
+    "RELEASE",
     "RESOURCES",
     "SENSOR_ANGLES_DEG",
     "SENSOR_WIDTHS",
@@ -61,22 +73,20 @@ __all__ = [
     "STANDARD_WIDTHS",
     "STOCK_GENERATORS",
     "STOCK_MODULES",
+    "WANDER",
     "ActivationNetwork",
     "AdaptiveWanderGenerator",
-    "Avoid",
     "AvoidLearner",
     "Configurable",
     "ConstantGenerator",
     "EntryRandom",
-    "FollowLight",
     "FreezeGenerator",
     "FunctionGenerator",
     "Generator",
     "GeneratorOutput",
-    "Grasp",
     "GraspFSM",
-    "Identify",
     "IdentifyLearner",
+    "Latch",
     "LearningMode",
     "LearningSwitch",
     "LightFollowerGenerator",
@@ -84,20 +94,17 @@ __all__ = [
     "ModuleOutput",
     "PerceptronGenerator",
     "PhaseMachine",
-    "Recharge",
+    "Preset",
     "ReinforcementWindow",
-    "Release",
     "ReleaseFSM",
     "Resource",
     "RngLike",
     "Scope",
-    "SequenceModule",
     "StraightGenerator",
-    "Wander",
     "build_module",
     "generator_class",
     "logit",
-    "module_class",
+    "module_factory",
     "parse_channel",
     "population_vector",
     "sensor_vectors",

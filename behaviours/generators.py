@@ -125,6 +125,16 @@ class Generator(Configurable):
     def on_reset(self, mask: np.ndarray, scope: Scope) -> None:
         """Hook: re-initialise per-entry state where ``mask``."""
 
+    @property
+    def busy(self) -> np.ndarray:
+        """``(P,)`` bool: a sequence is under way that a ``busy`` latch keeps going; none here."""
+        return np.zeros(self.batch_size, dtype=bool)
+
+    @property
+    def spent(self) -> np.ndarray:
+        """``(P,)`` bool: nothing to do with what is in front (a latch may idle the module)."""
+        return np.zeros(self.batch_size, dtype=bool)
+
     def on_activate(self, mask: np.ndarray) -> None:
         """Hook: entries in ``mask`` just gained control."""
 

@@ -13,13 +13,17 @@ The step protocol is split in two phases because arbitration sits between them:
 wherever it is active). Subclasses override hooks only: ``activation``, ``generate``,
 ``on_activate``, ``on_inhibit``, ``on_reset``. Non-finite activations, commands and signals
 are replaced (0 / the resource default) and counted per entry in ``nonfinite``.
+
+The seven stock modules are not subclasses but *presets* of this class
+(:mod:`evosub.behaviours.presets`): a generator, activation inputs, a :class:`Latch` and
+defaults. A module built by a preset remembers it in ``made_by`` (how it is saved).
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -27,6 +31,7 @@ from evosub.behaviours.activation import ACTIVE_THRESHOLD, ActivationNetwork, lo
 from evosub.behaviours.channels import RESOURCES, STANDARD_WIDTHS, gather, parse_channel, spec_width
 from evosub.behaviours.config import Configurable
 from evosub.behaviours.generators import Generator, GeneratorOutput, Scope, as_mask
+from evosub.behaviours.latch import Latch
 from evosub.behaviours.streams import RngLike
 
 
@@ -60,6 +65,11 @@ class Module(Configurable):
         recurrent: Whether the activation network sees its previous activation.
         activation_params: Initial activation genes, ``(n_params,)`` or ``(P, n_params)``.
         channel_widths: Widths of non-standard channels the module reads.
+        latch: A :class:`Latch` (or its fields as a mapping) applied after the network.
+
+    Attributes:
+        made_by: ``(preset, config)`` when a preset built the module: the preset's own
+            keyword config, which is how the module is saved (``None`` otherwise).
     """
 
     default_name: ClassVar[str] = "module"
@@ -76,6 +86,7 @@ class Module(Configurable):
         recurrent: bool = True,
         activation_params: Sequence[float] | np.ndarray | None = None,
         channel_widths: Mapping[str, int] | None = None,
+        latch: Latch | Mapping[str, Any] | None = None,
     ) -> None:
         self.name = name or self.default_name
         if "." in self.name:
@@ -85,7 +96,9 @@ class Module(Configurable):
             activation_inputs = self.default_activation_inputs or generator.inputs
         self.activation_inputs = tuple(activation_inputs)
         self._parsed = tuple(parse_channel(s) for s in self.activation_inputs)
-        self.inputs = tuple(generator.inputs)
+        self.latch: Latch | None = Latch(**latch) if isinstance(latch, Mapping) else latch
+        latch_reads = () if self.latch is None else self.latch.channels
+        self.inputs = tuple(dict.fromkeys((*generator.inputs, *latch_reads)))
         self.drives = tuple(generator.drives)
         self.signals = {f"{self.name}.{k}": w for k, w in generator.signals.items()}
         self.time_slice = int(self.default_time_slice if time_slice is None else time_slice)
@@ -112,6 +125,7 @@ class Module(Configurable):
         self.level = np.zeros(0)
         self.in_control = np.zeros(0, dtype=bool)
         self._standalone: dict[str, np.ndarray] = {}
+        self.made_by: tuple[Callable[..., Module], dict[str, Any]] | None = None
 
     # ----------------------------------------------------------------- declarations
     @property
@@ -129,6 +143,13 @@ class Module(Configurable):
     def nonfinite_total(self) -> int:
         """Non-finite outputs replaced since the last reset, over the batch."""
         return int(self.nonfinite.sum())
+
+    def suggested_activation_params(self) -> np.ndarray | None:
+        """Hand-set activation genes for the default inputs (a preset's), if there are any."""
+        if self.made_by is None:
+            return None
+        suggest = getattr(self.made_by[0], "suggested_activation_params", None)
+        return None if suggest is None else np.asarray(suggest(), dtype=float)
 
     def set_params(self, params: np.ndarray) -> None:
         """Set the activation-network genes ``(P, n_params)`` or ``(n_params,)``."""
@@ -165,9 +186,12 @@ class Module(Configurable):
 
     # ----------------------------------------------------------------- hooks
     def activation(self, inputs: Mapping[str, np.ndarray]) -> np.ndarray:
-        """Hook: activation level ``(P,)`` in [0, 1]; default: the activation network."""
+        """Hook: activation level ``(P,)`` in [0, 1]; default: the network, then the latch."""
         x = gather(inputs, self._parsed, self.batch_size)
-        return self.network(x, self.level)
+        level = self.network(x, self.level)
+        if self.latch is None:
+            return level
+        return self.latch.apply(level, inputs, self.generator, self.in_control)
 
     def generate(self, inputs: Mapping[str, np.ndarray], control: np.ndarray) -> GeneratorOutput:
         """Hook: commands and signals for the batch; default: the generator."""

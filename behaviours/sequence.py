@@ -5,31 +5,33 @@ The phase of every batch entry is an ``int`` array ``(P,)``; transitions are rul
 entry per step (the first matching rule wins), and only where the module has control —
 a state machine advances on actions that were executed, never on someone else's.
 
-A sequence started must be allowed to finish: :class:`SequenceModule` keeps its module
-active (level at least ``latch_level``) while the machine is ``busy`` — inhibition by
-another active module and stronger competitors can still take the resources away, but the
-module's own activation network cannot drop it halfway through a grasp.
+A sequence started must be allowed to finish: a module with a ``busy`` latch
+(:class:`~evosub.behaviours.module.Latch`) stays active (level at least ``latch_level``)
+while the machine is ``busy`` — inhibition by another active module and stronger
+competitors can still take the resources away, but the module's own activation network
+cannot drop it halfway through a grasp. ``spent`` phases (an explored object, a failed
+grasp) are where the latch can instead hold the module idle.
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 
 import numpy as np
 
 from evosub.behaviours.generators import Generator, Scope
-from evosub.behaviours.module import Module
 
 
 class PhaseMachine(Generator):
     """Generator base with per-entry ``phase`` and ``timer`` (steps spent in the phase).
 
-    Subclasses set ``phases`` (names, index 0 = idle), ``busy_phases`` and call
+    Subclasses set ``phases`` (names, index 0 = idle), ``busy_phases``, ``spent_phases`` and call
     :meth:`transition` from ``__call__``. Losing control aborts to idle.
     """
 
     phases: tuple[str, ...] = ("idle",)
     busy_phases: tuple[int, ...] = ()
+    spent_phases: tuple[int, ...] = ()
 
     def allocate(self, batch: int) -> None:
         """Phase and timer arrays."""
@@ -49,8 +51,16 @@ class PhaseMachine(Generator):
     @property
     def busy(self) -> np.ndarray:
         """``(P,)`` bool: a sequence is under way."""
+        return self._in(self.busy_phases)
+
+    @property
+    def spent(self) -> np.ndarray:
+        """``(P,)`` bool: the machine is done with what is in front (nothing to do yet)."""
+        return self._in(self.spent_phases)
+
+    def _in(self, phases: tuple[int, ...]) -> np.ndarray:
         table = np.zeros(len(self.phases), dtype=bool)
-        table[list(self.busy_phases)] = True
+        table[list(phases)] = True
         return table[self.phase]
 
     def phase_names(self) -> list[str]:
@@ -81,36 +91,3 @@ class PhaseMachine(Generator):
         self.timer = np.where(taken, 0, np.where(control, self.timer + 1, self.timer))
         self.phase = new
         return taken
-
-
-class SequenceModule(Module):
-    """A module whose generator is a :class:`PhaseMachine`, latched while busy.
-
-    Extra args:
-        latch: Keep the module active while a sequence is under way.
-        latch_level: The activation floor while latched.
-    """
-
-    def __init__(
-        self,
-        *,
-        generator: PhaseMachine,
-        latch: bool = True,
-        latch_level: float = 0.9,
-        **kwargs: object,
-    ) -> None:
-        super().__init__(generator=generator, **kwargs)  # type: ignore[arg-type]
-        self.latch, self.latch_level = bool(latch), float(latch_level)
-
-    @property
-    def machine(self) -> PhaseMachine:
-        """The state machine (phase, timer)."""
-        assert isinstance(self.generator, PhaseMachine)
-        return self.generator
-
-    def activation(self, inputs: Mapping[str, np.ndarray]) -> np.ndarray:
-        """Network level, floored at ``latch_level`` while the machine is busy."""
-        level = super().activation(inputs)
-        if self.latch:
-            level = np.where(self.machine.busy, np.maximum(level, self.latch_level), level)
-        return level

@@ -20,7 +20,7 @@ from typing import Any, Literal
 import numpy as np
 
 from evosub.arbitration import ChannelError, Controller
-from evosub.behaviours import Module, build_module, module_class
+from evosub.behaviours import Module, build_module, module_factory
 from evosub.spec import Source, SpecError, SpecValueError
 
 LinkState = Literal["present", "absent", "evolvable"]
@@ -146,8 +146,8 @@ def check_architecture(spec: ArchitectureSpec, source: Source, path: tuple = ())
     """Name-level checks: module types exist, links name declared modules."""
     for i, module in enumerate(spec.modules):
         try:
-            module_class(module.type)
-        except (KeyError, ImportError, TypeError) as exc:
+            module_factory(module.type)
+        except (LookupError, ImportError, TypeError) as exc:
             message = exc.args[0] if exc.args else str(exc)
             raise source.error((*path, "modules", i, "type"), str(message)) from None
     names = spec.names
@@ -221,10 +221,10 @@ def build_controller(
 def _install_params(module: Module, spec: ModuleSpec, source: Source, where: tuple) -> None:
     params = spec.activation.params
     if params is None:
-        suggested = getattr(type(module), "suggested_activation_params", None)
+        suggested = module.suggested_activation_params()
         if suggested is None:
             return
-        values = np.asarray(suggested(), dtype=float)
+        values = np.asarray(suggested, dtype=float)
         if values.size != module.n_params:
             return  # suggestions are for the default inputs; custom inputs start at zero
     else:

@@ -8,12 +8,12 @@ import pytest
 from arb_helpers import Broken, Counter, Echo, Scripted, levels, sensors
 
 from evosub.arbitration import ChannelError, Controller
-from evosub.behaviours import Avoid, Grasp, Module, Wander
+from evosub.behaviours import AVOID, GRASP, WANDER, Module
 
 
 def test_missing_channel_error_names_module_and_channel():
     with pytest.raises(ChannelError) as exc:
-        Controller([Wander(), Grasp()], sensors=["ir", "barrier", "gripper_state"])
+        Controller([WANDER(), GRASP()], sensors=["ir", "barrier", "gripper_state"])
     assert exc.value.module == "grasp"
     assert exc.value.channel == "identify.object_class"
     assert "grasp" in str(exc.value) and "identify.object_class" in str(exc.value)
@@ -21,27 +21,27 @@ def test_missing_channel_error_names_module_and_channel():
 
 def test_missing_sensor_error():
     with pytest.raises(ChannelError, match="'avoid' reads channel 'ir'"):
-        Controller([Avoid()], sensors={"light": 8})
+        Controller([AVOID()], sensors={"light": 8})
 
 
 def test_width_mismatch_is_an_error():
     with pytest.raises(ChannelError, match="width 8.*width 6"):
-        Controller([Avoid()], sensors={"ir": 6})
+        Controller([AVOID()], sensors={"ir": 6})
 
 
 def test_link_to_unknown_module_is_an_error():
     with pytest.raises(ValueError, match="unknown module 'ghost'"):
-        Controller([Wander(), Avoid()], [("avoid", "ghost")], sensors=["ir"])
+        Controller([WANDER(), AVOID()], [("avoid", "ghost")], sensors=["ir"])
     g = nx.DiGraph([("avoid", "wander"), ("ghost", "wander")])
     with pytest.raises(ValueError, match="ghost"):
-        Controller([Wander(), Avoid()], g, sensors=["ir"])
+        Controller([WANDER(), AVOID()], g, sensors=["ir"])
 
 
 def test_duplicate_names_and_unknown_resources():
     with pytest.raises(ValueError, match="duplicate"):
-        Controller([Wander(), Wander()], sensors=["ir"])
+        Controller([WANDER(), WANDER()], sensors=["ir"])
     with pytest.raises(ValueError, match="gripper"):
-        Controller([Grasp()], resources=["wheels"])
+        Controller([GRASP()], resources=["wheels"])
 
 
 def test_signals_are_visible_one_step_later():
@@ -139,7 +139,7 @@ def test_per_entry_links_from_genes():
 
 
 def test_set_parameters_activation_and_unknown_name():
-    ctl = Controller([Wander(), Avoid()], [("avoid", "wander")], sensors=["ir"])
+    ctl = Controller([WANDER(), AVOID()], [("avoid", "wander")], sensors=["ir"])
     assert ctl.parameter_sizes() == {"wander": 10, "avoid": 10, "links": 4}
     params = np.zeros((2, 10))
     params[1, -1] = 5.0
@@ -169,7 +169,7 @@ def test_weighted_links_excite_and_inhibit():
 
 
 def test_step_requires_reset_and_sensors():
-    ctl = Controller([Avoid()], sensors=["ir"])
+    ctl = Controller([AVOID()], sensors=["ir"])
     with pytest.raises(RuntimeError, match="reset"):
         ctl.step({"ir": np.zeros((1, 8))})
     ctl.reset(1)

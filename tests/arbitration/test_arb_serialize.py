@@ -9,7 +9,7 @@ import pytest
 from arb_stock import random_obs, run, stock_controller
 
 from evosub.arbitration import SCHEMA, Controller
-from evosub.behaviours import FunctionGenerator, Module, PerceptronGenerator, Wander
+from evosub.behaviours import WANDER, FunctionGenerator, Module, PerceptronGenerator
 
 
 def test_round_trip_through_json_keeps_behaviour():
@@ -41,7 +41,7 @@ def test_round_trip_through_json_keeps_behaviour():
 def test_generic_module_with_evolved_perceptron_round_trips():
     gen = PerceptronGenerator(inputs=["ir"], drives=["wheels"])
     mod = Module(generator=gen, name="brain", activation_inputs=[], activation_params=[0, 3])
-    ctl = Controller([mod, Wander()], [("brain", "wander")], sensors=["ir"],
+    ctl = Controller([mod, WANDER()], [("brain", "wander")], sensors=["ir"],
                      resources=["wheels"], weighted=False)
     genes = np.random.default_rng(0).normal(size=gen.n_params)
     ctl.set_parameters(generator_params={"brain": genes})
@@ -54,7 +54,7 @@ def test_generic_module_with_evolved_perceptron_round_trips():
 
 
 def test_weighted_links_round_trip():
-    mods = [Wander(name="w1"), Wander(name="w2")]
+    mods = [WANDER(name="w1"), WANDER(name="w2")]
     ctl = Controller(mods, [("w1", "w2", -2.5), ("w2", "w1", 1.5)], sensors=["ir"],
                      resources=["wheels"], weighted=True)
     data = ctl.to_dict()

@@ -5,15 +5,15 @@ from __future__ import annotations
 import numpy as np
 from bh_world import Box2D
 
-from evosub.behaviours import Avoid, EntryRandom, Wander
+from evosub.behaviours import AVOID, WANDER, EntryRandom
 
 ON = [0.0] * 9 + [10.0]
 
 
 def avoid_run(seeds, obs_seq):
-    m = Avoid(activation_params=ON)
+    m = AVOID(activation_params=ON)
     m.reset(len(seeds), [np.random.default_rng(s) for s in seeds])
-    return [m.step(o)[1]["wheels"] for o in obs_seq], m.learner.weights.copy()
+    return [m.step(o)[1]["wheels"] for o in obs_seq], m.generator.weights.copy()
 
 
 def test_avoid_batch_of_8_equals_8_batches_of_1():
@@ -46,7 +46,7 @@ def test_global_rng_is_never_used():
     b, _ = avoid_run([5, 6], seq)
     assert all(np.array_equal(x, y) for x, y in zip(a, b, strict=True))
     state = np.random.get_state()[1].copy()  # noqa: NPY002
-    m = Wander(adaptive=True, activation_params=ON)
+    m = WANDER(adaptive=True, activation_params=ON)
     m.reset(2, np.random.default_rng(0))
     m.step({"ir": np.zeros((2, 8))})
     assert np.array_equal(np.random.get_state()[1], state)  # noqa: NPY002
@@ -71,13 +71,13 @@ def test_entry_streams_reset_per_mask_and_are_uniform():
 
 
 def test_reset_mask_restores_only_those_entries():
-    m = Avoid(activation_params=ON)
+    m = AVOID(activation_params=ON)
     m.reset(3, [np.random.default_rng(i) for i in range(3)])
     for t in range(30):
         m.step({"ir": np.random.default_rng(t).random((3, 8))})
-    before = m.learner.weights.copy()
-    count = m.learner.window.count.copy()
+    before = m.generator.weights.copy()
+    count = m.generator.window.count.copy()
     m.reset(np.array([False, True, False]), [np.random.default_rng(i) for i in range(3)])
-    assert np.array_equal(m.learner.weights[[0, 2]], before[[0, 2]])
-    assert not m.learner.weights[1].any()
-    assert m.learner.window.count.tolist() == [count[0], 0, count[2]]
+    assert np.array_equal(m.generator.weights[[0, 2]], before[[0, 2]])
+    assert not m.generator.weights[1].any()
+    assert m.generator.window.count.tolist() == [count[0], 0, count[2]]

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from evosub.behaviours import Grasp, Release
+from evosub.behaviours import GRASP, RELEASE
 
 
 class Bench:
@@ -39,7 +39,7 @@ def drive(module, bench: Bench, cls, steps: int, grasp: bool):
     for _ in range(steps):
         _, cmd, _ = module.step({k: v for k, v in bench.obs(cls).items() if k in module.channels})
         bench.apply(cmd["wheels"], cmd["gripper"], grasp)
-        phases.append(module.machine.phase_names()[0])
+        phases.append(module.generator.phase_names()[0])
     return phases, cmd
 
 
@@ -55,7 +55,7 @@ ON = np.r_[np.zeros(10), 10.0]
 
 
 def test_grasp_sequence():
-    g = Grasp(activation_params=ON)
+    g = GRASP(activation_params=ON)
     g.reset(2)
     bench = Bench(2, d=0.08, arm=0.0, fingers=0.0, barrier=False)
     phases, cmd = drive(g, bench, [0.9, 0.1], 40, grasp=True)
@@ -67,7 +67,7 @@ def test_grasp_sequence():
 
 def test_grasp_does_not_start_on_walls_or_with_barrier_on():
     for cls, barrier in (([0.1, 0.9], False), ([0.9, 0.1], True)):
-        g = Grasp(activation_params=ON)
+        g = GRASP(activation_params=ON)
         g.reset(1)
         phases, cmd = drive(g, Bench(1, 0.08, 0.0, 0.0, barrier), cls, 5, grasp=True)
         assert set(phases) == {"idle"}
@@ -75,19 +75,19 @@ def test_grasp_does_not_start_on_walls_or_with_barrier_on():
 
 
 def test_grasp_aborts_when_inhibited():
-    g = Grasp(activation_params=ON)
+    g = GRASP(activation_params=ON)
     g.reset(2)
     bench = Bench(2, 0.08, 0.0, 0.0, False)
     drive(g, bench, [0.9, 0.1], 3, grasp=True)
-    assert g.machine.busy.all()
+    assert g.generator.busy.all()
     obs = bench.obs([0.9, 0.1])
     g.compute_activation(obs)
     g.act(obs, {"wheels": np.array([True, False]), "gripper": np.array([True, False])})
-    assert g.machine.phase_names()[1] == "idle" and g.machine.busy[0]
+    assert g.generator.phase_names()[1] == "idle" and g.generator.busy[0]
 
 
 def test_grasp_latches_activation_while_busy():
-    g = Grasp(activation_params=np.r_[np.zeros(10), 10.0])
+    g = GRASP(activation_params=np.r_[np.zeros(10), 10.0])
     g.reset(1)
     bench = Bench(1, 0.08, 0.0, 0.0, False)
     drive(g, bench, [0.9, 0.1], 2, grasp=True)
@@ -97,7 +97,7 @@ def test_grasp_latches_activation_while_busy():
 
 
 def test_release_sequence():
-    r = Release(activation_params=np.r_[np.zeros(12), 10.0])
+    r = RELEASE(activation_params=np.r_[np.zeros(12), 10.0])
     r.reset(2)
     bench = Bench(2, d=0.08, arm=0.0, fingers=1.0, barrier=True)
     phases, cmd = drive(r, bench, [0.1, 0.9], 30, grasp=False)
@@ -109,7 +109,7 @@ def test_release_sequence():
 def test_release_needs_a_held_object_and_a_wall():
     for cls, fingers, barrier in (([0.9, 0.1], 1.0, True), ([0.1, 0.9], 0.0, True),
                                   ([0.1, 0.9], 1.0, False)):
-        r = Release(activation_params=np.r_[np.zeros(12), 10.0])
+        r = RELEASE(activation_params=np.r_[np.zeros(12), 10.0])
         r.reset(1)
         phases, _ = drive(r, Bench(1, 0.08, 0.0, fingers, barrier), cls, 5, grasp=False)
         assert set(phases) == {"idle"}

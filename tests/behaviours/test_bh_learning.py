@@ -5,12 +5,12 @@ from __future__ import annotations
 import numpy as np
 from bh_world import Box2D, Encounters, object_pattern, wall_pattern
 
-from evosub.behaviours import Avoid, Identify, Wander
+from evosub.behaviours import AVOID, IDENTIFY, WANDER, Module
 
 ALWAYS_ON = [0.0] * 9 + [10.0]
 
 
-def run_avoid(module: Avoid, steps: int, seed: int, p: int = 8, size: float = 0.7):
+def run_avoid(module: Module, steps: int, seed: int, p: int = 8, size: float = 0.7):
     module.reset(p, [np.random.default_rng(seed * 100 + i) for i in range(p)])
     world = Box2D(p, np.random.default_rng(seed), size=size, sensor_range=0.3)
     perf = np.empty((steps, p))
@@ -22,8 +22,8 @@ def run_avoid(module: Avoid, steps: int, seed: int, p: int = 8, size: float = 0.
 
 
 def test_avoid_reinforcement_average_climbs_above_zero():
-    learner = run_avoid(Avoid(activation_params=ALWAYS_ON), 600, seed=0)[0]
-    frozen = run_avoid(Avoid(learning="off", activation_params=ALWAYS_ON), 600, seed=0)[0]
+    learner = run_avoid(AVOID(activation_params=ALWAYS_ON), 600, seed=0)[0]
+    frozen = run_avoid(AVOID(learning="off", activation_params=ALWAYS_ON), 600, seed=0)[0]
     # the untrained (uniform random) policy scores about zero in this cramped box
     assert abs(frozen[-100:].mean()) < 0.15
     assert learner[-100:].mean() > 0.4
@@ -32,68 +32,68 @@ def test_avoid_reinforcement_average_climbs_above_zero():
 
 
 def test_avoid_learned_policy_backs_or_turns_at_a_wall():
-    m = Avoid(activation_params=ALWAYS_ON)
+    m = AVOID(activation_params=ALWAYS_ON)
     run_avoid(m, 600, seed=1)
     ahead = np.zeros((8, 8))
     ahead[:, 2:4] = 0.9
-    pi = m.learner.policy(ahead)
+    pi = m.generator.policy(ahead)
     assert (pi[:, 0] < 0.25).all()  # "forward" is unlikely with a wall dead ahead
     assert pi[:, 1:].sum(axis=1).mean() > 0.9
 
 
 def test_avoid_pretrain_export_import_pause_and_auto_resume():
-    trained = Avoid(activation_params=ALWAYS_ON)
+    trained = AVOID(activation_params=ALWAYS_ON)
     run_avoid(trained, 400, seed=2, size=1.0)
-    weights = trained.learner.export_state()["weights"]
+    weights = trained.generator.export_state()["weights"]
     # a pretrained module starts paused ("auto") and keeps its imported weights ...
-    pre = Avoid(learning="auto", activation_params=ALWAYS_ON)
-    pre.learner.import_state({"weights": weights[0]})
+    pre = AVOID(learning="auto", activation_params=ALWAYS_ON)
+    pre.generator.import_state({"weights": weights[0]})
     pre.reset(8)
-    assert not pre.learner.learning.any()
-    assert np.array_equal(pre.learner.weights, np.broadcast_to(weights[0], (8, 4, 9)))
+    assert not pre.generator.learning.any()
+    assert np.array_equal(pre.generator.weights, np.broadcast_to(weights[0], (8, 4, 9)))
     # ... and resumes learning by itself when its indicator drops below the threshold:
     # a blank (untrained) policy in the cramped box scores below a 0.3 threshold.
-    blank = Avoid(learning="auto", resume_below=0.3, activation_params=ALWAYS_ON)
+    blank = AVOID(learning="auto", resume_below=0.3, activation_params=ALWAYS_ON)
     perf, _ = run_avoid(blank, 200, seed=3)
-    assert blank.learner.learning.any()
-    never = Avoid(learning="off", resume_below=0.3, activation_params=ALWAYS_ON)
+    assert blank.generator.learning.any()
+    never = AVOID(learning="off", resume_below=0.3, activation_params=ALWAYS_ON)
     run_avoid(never, 200, seed=3)
-    assert not never.learner.learning.any()
-    assert np.array_equal(never.learner.weights, np.zeros((8, 4, 9)))
+    assert not never.generator.learning.any()
+    assert np.array_equal(never.generator.weights, np.zeros((8, 4, 9)))
 
 
-def run_identify(module: Identify, env: Encounters, steps: int) -> np.ndarray:
+def run_identify(module: Module, env: Encounters, steps: int) -> np.ndarray:
     perf = np.empty((steps, env.batch))
     for t in range(steps):
         _, cmd, sig = module.step(env.observe())
-        env.apply(cmd["gripper"], module.learner.done)
+        env.apply(cmd["gripper"], module.generator.done)
         perf[t] = sig["identify.performance"][:, 0]
     return perf
 
 
 def test_identify_learns_objects_from_walls_and_readapts_to_bigger_objects():
     p = 8
-    m = Identify(activation_params=[0.0] * 10 + [10.0])
+    m = IDENTIFY(activation_params=[0.0] * 10 + [10.0])
     m.reset(p)
     env = Encounters(p, np.random.default_rng(0), object_width=1)
     perf = run_identify(m, env, 800)
     rng = np.random.default_rng(9)
-    assert (m.learner.classify(object_pattern(1, rng, p)) > 0.7).all()
-    assert (m.learner.classify(wall_pattern(rng, p)) < 0.3).all()
+    assert (m.generator.classify(object_pattern(1, rng, p)) > 0.7).all()
+    assert (m.generator.classify(wall_pattern(rng, p)) < 0.3).all()
     assert perf[-1].mean() > 0.8 and perf[-1].mean() > perf[60].mean()
     # bigger objects (three sensors lit) are at first mostly taken for walls ...
-    before = m.learner.classify(object_pattern(3, rng, p))
+    before = m.generator.classify(object_pattern(3, rng, p))
     assert before.mean() < 0.45 and (before < 0.5).sum() >= p - 1
     env.object_width = 3
     run_identify(m, env, 800)
     # ... and the module re-adapts on its own, without forgetting walls
-    assert (m.learner.classify(object_pattern(3, rng, p)) > 0.5).all()
-    assert (m.learner.classify(wall_pattern(rng, p)) < 0.5).all()
+    assert (m.generator.classify(object_pattern(3, rng, p)) > 0.5).all()
+    assert (m.generator.classify(wall_pattern(rng, p)) < 0.5).all()
 
 
 def test_identify_emits_object_class_only_for_detected_things():
-    m = Identify(activation_params=[0.0] * 10 + [10.0])
-    m.learner.import_state({"weights": np.r_[np.zeros(8), 2.0]})
+    m = IDENTIFY(activation_params=[0.0] * 10 + [10.0])
+    m.generator.import_state({"weights": np.r_[np.zeros(8), 2.0]})
     m.reset(2)
     ir = np.zeros((2, 8))
     ir[1, 2] = 0.9
@@ -105,7 +105,7 @@ def test_identify_emits_object_class_only_for_detected_things():
 
 def test_adaptive_wander_learns_to_go_straight_and_fast():
     p = 4
-    m = Wander(adaptive=True, activation_params=ALWAYS_ON)
+    m = WANDER(adaptive=True, activation_params=ALWAYS_ON)
     m.reset(p, [np.random.default_rng(i) for i in range(p)])
     speeds = []
     for _ in range(1500):

@@ -6,20 +6,21 @@ import numpy as np
 import pytest
 
 from evosub.behaviours import (
+    RECHARGE,
     STOCK_MODULES,
+    WANDER,
     ActivationNetwork,
     ConstantGenerator,
     Generator,
     GeneratorOutput,
     Module,
     PerceptronGenerator,
-    Recharge,
-    Wander,
     build_module,
-    module_class,
+    module_factory,
     parse_channel,
     sigmoid,
 )
+from evosub.behaviours.codec import config_to_jsonable, module_to_jsonable
 
 
 def test_parse_channel():
@@ -43,7 +44,7 @@ def test_activation_network_layout_and_recurrence():
 
 
 def test_unset_module_is_inactive_and_sliced_inputs_count():
-    m = Recharge()
+    m = RECHARGE()
     assert m.n_params == 6 + 1 + 1 + 1 + 1  # ir[0:6], battery, floor, self, bias
     m.reset(2)
     obs = {"ir": np.ones((2, 8)), "battery": np.zeros((2, 1)), "floor": np.ones((2, 1))}
@@ -118,7 +119,7 @@ def test_non_finite_outputs_replaced_and_counted_standalone():
 
 
 def test_non_finite_activation_is_zero_and_counted():
-    m = Wander(activation_params=[np.nan] * 10)
+    m = WANDER(activation_params=[np.nan] * 10)
     m.reset(2)
     level, cmd, _ = m.step({"ir": np.zeros((2, 8))})
     assert level.tolist() == [0.0, 0.0] and m.nonfinite_total == 2
@@ -134,7 +135,7 @@ def test_commands_clipped_to_resource_range():
 
 
 def test_reset_needs_full_mask_for_new_batch_and_matching_params():
-    m = Wander()
+    m = WANDER()
     with pytest.raises(RuntimeError, match="reset"):
         m.step({"ir": np.zeros((1, 8))})
     m.reset(3)
@@ -160,15 +161,20 @@ def test_perceptron_generator_ranges_and_params():
 def test_registry_and_class_paths():
     assert set(STOCK_MODULES) >= {"wander", "follow_light", "recharge", "avoid", "identify",
                                   "grasp", "release"}
-    assert module_class("evosub.behaviours.stock_motion:Wander") is Wander
-    with pytest.raises(KeyError, match="unknown module 'nope'"):
-        module_class("nope")
+    assert module_factory("evosub.behaviours.presets:WANDER") is WANDER
+    assert module_factory("evosub.behaviours:Module") is Module
+    with pytest.raises(LookupError, match="unknown module 'nope'"):
+        module_factory("nope")
+    with pytest.raises(LookupError, match="did you mean 'wander'"):
+        module_factory("wandr")
+    with pytest.raises(TypeError, match="neither a Module subclass nor a Preset"):
+        module_factory("evosub.behaviours:AvoidLearner")
     with pytest.raises(ImportError):
-        module_class("evosub.behaviours:Nope")
+        module_factory("evosub.behaviours:Nope")
     m = build_module("module", name="p", activation_inputs=[],
                      generator={"class": "perceptron", "config": {"inputs": ["ir"]}})
     assert m.generator.n_params == 18
-    assert m.get_config()["generator"]["class"] == "perceptron"
+    assert config_to_jsonable(m)["generator"]["class"] == "perceptron"
 
 
 @pytest.mark.parametrize("name", ["wander", "follow_light", "recharge", "avoid", "identify",
@@ -193,7 +199,7 @@ def test_every_stock_module_contract(name):
             for c in cmd.values():
                 assert np.isfinite(c).all() and c.shape == (4, 2)
             assert set(sig) == set(m.signals)
-        m.get_config()
+        module_to_jsonable(m)
     for (l1, c1, _), (l2, c2, _) in zip(*runs, strict=True):
         assert np.array_equal(l1, l2)
         assert all(np.array_equal(c1[k], c2[k]) for k in c1)

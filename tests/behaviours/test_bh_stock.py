@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from evosub.behaviours import FollowLight, Recharge, Wander, population_vector
+from evosub.behaviours import FOLLOW_LIGHT, RECHARGE, WANDER, population_vector
 
 ON = np.r_[np.zeros(9), 10.0]
 
@@ -20,14 +20,14 @@ def test_population_vector_bearing_convention():
 
 
 def test_wander_goes_straight():
-    m = Wander(speed=0.7, activation_params=ON)
+    m = WANDER(speed=0.7, activation_params=ON)
     m.reset(2)
     _, cmd, _ = m.step({"ir": np.zeros((2, 8))})
     assert cmd["wheels"].tolist() == [[0.7, 0.7]] * 2
 
 
 def test_follow_light_turns_toward_the_light():
-    m = FollowLight(activation_params=np.r_[np.zeros(10), 10.0])
+    m = FOLLOW_LIGHT(activation_params=np.r_[np.zeros(10), 10.0])
     m.reset(3)
     light = np.zeros((3, 8))
     light[0, 0:2] = 1.0  # light on the left
@@ -41,7 +41,7 @@ def test_follow_light_turns_toward_the_light():
 
 
 def test_recharge_freezes_everything_until_full():
-    m = Recharge(activation_params=Recharge.suggested_activation_params())
+    m = RECHARGE(activation_params=RECHARGE.suggested_activation_params())
     m.reset(1)
     obs = {"ir": np.zeros((1, 8)), "floor": np.ones((1, 1)), "battery": np.array([[0.3]])}
     levels = []
@@ -64,7 +64,7 @@ def test_recharge_freezes_everything_until_full():
 
 
 def test_recharge_drives_all_motors_and_defers_them():
-    m = Recharge(activation_params=ON)
+    m = RECHARGE(activation_params=ON)
     assert m.drives == ("wheels", "gripper")
     m.reset(1)
     out = m.act({"battery": np.zeros((1, 1)), "floor": np.ones((1, 1))}, np.array([True]))

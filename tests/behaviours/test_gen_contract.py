@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from evosub.arbitration import Controller
-from evosub.behaviours import Generator, Module, PerceptronGenerator, Wander
+from evosub.behaviours import WANDER, Generator, Module, PerceptronGenerator
 from evosub.behaviours.gen_ctrnn import CTRNNGenerator
 from evosub.behaviours.gen_esp import ESPGenerator
 from evosub.behaviours.gen_plastic import PlasticGenerator
@@ -109,7 +109,7 @@ def architecture(gens: dict[str, Generator], rng: np.random.Generator) -> Contro
         # active while ir[k]² > 1/3: about 40 % of the steps, each module its own sensor
         mods.append(Module(generator=gen, name=name, activation_inputs=[f"ir[{k}]"],
                            activation_params=[6.0, 0.0, -2.0]))
-    mods.append(Wander(activation_params=np.r_[np.zeros(8), 0.0, 3.0]))
+    mods.append(WANDER(activation_params=np.r_[np.zeros(8), 0.0, 3.0]))
     links = [(a, "wander") for a in gens] + [(a, b) for a in gens for b in gens if a < b]
     return Controller(mods, links, sensors={"ir": 8, "floor": 1}, resources=["wheels"])
 

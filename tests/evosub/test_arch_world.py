@@ -36,7 +36,7 @@ def test_avoid_learns_during_life_in_a_cluttered_arena():
     with load_world("cluttered", batch) as world:
         wander, avoid = build_module("wander"), build_module("avoid")
         for module in (wander, avoid):
-            module.set_params(type(module).suggested_activation_params())
+            module.set_params(module.suggested_activation_params())
         controller = Controller(
             [wander, avoid],
             [("avoid", "wander")],

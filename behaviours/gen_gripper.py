@@ -8,14 +8,14 @@ gripper that moves slowly, instantly, or reports nothing useful.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 
 import numpy as np
 
 from evosub.behaviours.channels import FRONT
 from evosub.behaviours.generators import GeneratorOutput
 from evosub.behaviours.geometry import population_vector, steer
-from evosub.behaviours.sequence import PhaseMachine, SequenceModule
+from evosub.behaviours.sequence import PhaseMachine
 
 
 class _Reacher(PhaseMachine):
@@ -73,6 +73,7 @@ class GraspFSM(_Reacher):
 
     phases = ("idle", "approach", "lower", "back", "close", "lift", "done", "failed")
     busy_phases = (1, 2, 3, 4, 5)
+    spent_phases = (7,)
 
     def __init__(
         self,
@@ -198,120 +199,3 @@ class ReleaseFSM(_Reacher):
         return GeneratorOutput(
             {"wheels": wheels, "gripper": self._gripper[ph]}, defer={"gripper": self._defer[ph]}
         )
-
-
-def _module_kwargs(
-    name: str | None,
-    activation_inputs: Sequence[str] | None,
-    time_slice: int | None,
-    recurrent: bool,
-    activation_params: Sequence[float] | None,
-) -> dict[str, object]:
-    return {
-        "name": name,
-        "activation_inputs": activation_inputs,
-        "time_slice": time_slice,
-        "recurrent": recurrent,
-        "activation_params": activation_params,
-    }
-
-
-class Grasp(SequenceModule):
-    """Picks up a graspable object (identify says so, barrier off). Not adaptive."""
-
-    default_name = "grasp"
-    default_activation_inputs = ("ir[0:6]", "barrier", "identify.object_class")
-
-    def __init__(
-        self,
-        *,
-        class_channel: str = "identify.object_class",
-        threshold: float = 0.5,
-        near: float = 0.5,
-        approach_steps: int = 20,
-        move_steps: int = 10,
-        back_steps: int = 15,
-        speed: float = 0.3,
-        back_speed: float = 0.15,
-        latch: bool = True,
-        latch_level: float = 0.9,
-        name: str | None = None,
-        activation_inputs: Sequence[str] | None = None,
-        time_slice: int | None = None,
-        recurrent: bool = True,
-        activation_params: Sequence[float] | None = None,
-    ) -> None:
-        gen = GraspFSM(
-            class_channel=class_channel,
-            threshold=threshold,
-            near=near,
-            approach_steps=approach_steps,
-            move_steps=move_steps,
-            back_steps=back_steps,
-            speed=speed,
-            back_speed=back_speed,
-        )
-        super().__init__(
-            generator=gen,
-            latch=latch,
-            latch_level=latch_level,
-            **_module_kwargs(name, activation_inputs, time_slice, recurrent, activation_params),
-        )
-
-    def activation(self, inputs: Mapping[str, np.ndarray]) -> np.ndarray:
-        """Latched while grasping; 0 after a failed attempt, until the thing is gone."""
-        level = super().activation(inputs)
-        return np.where(self.machine.phase == 7, 0.0, level)
-
-    @staticmethod
-    def suggested_activation_params() -> np.ndarray:
-        """Hand-set genes: active on graspable evidence while the barrier is off."""
-        return np.array([0.0] * 6 + [-8.0, 10.0, 0.0, 0.0, -6.0])
-
-
-class Release(SequenceModule):
-    """Drops a held object at a wall (identify says wall, fingers closed, barrier on)."""
-
-    default_name = "release"
-    default_activation_inputs = ("ir[0:6]", "barrier", "gripper_state", "identify.object_class")
-
-    def __init__(
-        self,
-        *,
-        class_channel: str = "identify.object_class",
-        threshold: float = 0.5,
-        near: float = 0.5,
-        approach_steps: int = 20,
-        move_steps: int = 10,
-        retreat_steps: int = 5,
-        speed: float = 0.3,
-        back_speed: float = 0.2,
-        latch: bool = True,
-        latch_level: float = 0.9,
-        name: str | None = None,
-        activation_inputs: Sequence[str] | None = None,
-        time_slice: int | None = None,
-        recurrent: bool = True,
-        activation_params: Sequence[float] | None = None,
-    ) -> None:
-        gen = ReleaseFSM(
-            class_channel=class_channel,
-            threshold=threshold,
-            near=near,
-            approach_steps=approach_steps,
-            move_steps=move_steps,
-            retreat_steps=retreat_steps,
-            speed=speed,
-            back_speed=back_speed,
-        )
-        super().__init__(
-            generator=gen,
-            latch=latch,
-            latch_level=latch_level,
-            **_module_kwargs(name, activation_inputs, time_slice, recurrent, activation_params),
-        )
-
-    @staticmethod
-    def suggested_activation_params() -> np.ndarray:
-        """Hand-set genes: active on wall evidence while holding (barrier + fingers)."""
-        return np.array([0.0] * 6 + [4.0, 0.0, 4.0, 0.0, 8.0, 0.0, -12.5])

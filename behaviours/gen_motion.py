@@ -1,20 +1,18 @@
-"""Stage-1 locomotion modules of seed 003 §1.5.1: wander, follow_light, recharge."""
+"""Generators of the stage-1 locomotion presets of seed 003 §1.5.1 (wander, follow_light).
+
+Recharge needs no generator of its own: it is :class:`~evosub.behaviours.FreezeGenerator`
+with a charging latch (see :mod:`evosub.behaviours.presets`).
+"""
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 
 import numpy as np
 
-from evosub.behaviours.generators import (
-    FreezeGenerator,
-    Generator,
-    GeneratorOutput,
-    Scope,
-)
+from evosub.behaviours.generators import Generator, GeneratorOutput, Scope
 from evosub.behaviours.geometry import population_vector, steer
 from evosub.behaviours.learning import LearningMode, LearningSwitch, ReinforcementWindow
-from evosub.behaviours.module import Module
 
 
 class StraightGenerator(Generator):
@@ -128,128 +126,3 @@ class LightFollowerGenerator(Generator):
         wheels = steer(bearing, self.speed, self.gain)
         wheels = np.where((mag < self.min_light)[:, None], self.speed, wheels)
         return GeneratorOutput({"wheels": wheels})
-
-
-class Wander(Module):
-    """Moves the robot around: scripted straight motion, or the adaptive network."""
-
-    default_name = "wander"
-    default_activation_inputs = ("ir",)
-
-    def __init__(
-        self,
-        *,
-        speed: float = 0.8,
-        adaptive: bool = False,
-        learning: LearningMode = "on",
-        learning_rate: float = 0.05,
-        noise: float = 0.3,
-        name: str | None = None,
-        activation_inputs: Sequence[str] | None = None,
-        time_slice: int | None = None,
-        recurrent: bool = True,
-        activation_params: Sequence[float] | None = None,
-    ) -> None:
-        gen: Generator
-        if adaptive:
-            gen = AdaptiveWanderGenerator(
-                learning_rate=learning_rate, noise=noise, learning=learning
-            )
-        else:
-            gen = StraightGenerator(speed=speed)
-        super().__init__(
-            generator=gen,
-            name=name,
-            activation_inputs=activation_inputs,
-            time_slice=time_slice,
-            recurrent=recurrent,
-            activation_params=activation_params,
-        )
-
-    @staticmethod
-    def suggested_activation_params() -> np.ndarray:
-        """Hand-set genes: always mildly active (0.88), the fallback behaviour."""
-        return np.array([0.0] * 8 + [0.0, 2.0])
-
-
-class FollowLight(Module):
-    """Goes toward the light (above the charger). Activation reads light and battery."""
-
-    default_name = "follow_light"
-    default_activation_inputs = ("light", "battery")
-
-    def __init__(
-        self,
-        *,
-        speed: float = 0.6,
-        gain: float = 1.5,
-        name: str | None = None,
-        activation_inputs: Sequence[str] | None = None,
-        time_slice: int | None = None,
-        recurrent: bool = True,
-        activation_params: Sequence[float] | None = None,
-    ) -> None:
-        super().__init__(
-            generator=LightFollowerGenerator(speed=speed, gain=gain),
-            name=name,
-            activation_inputs=activation_inputs,
-            time_slice=time_slice,
-            recurrent=recurrent,
-            activation_params=activation_params,
-        )
-
-    @staticmethod
-    def suggested_activation_params() -> np.ndarray:
-        """Hand-set genes: active when the battery is below about 0.4."""
-        return np.array([0.0] * 8 + [-10.0, 0.0, 4.0])
-
-
-class Recharge(Module):
-    """Freezes every motor until the battery reads full.
-
-    Activation reads the front IR, the battery and the floor sensor. The "until full"
-    part is a latch: once the module has had control on the charger (``floor`` > 0.5),
-    it stays active (level at least ``latch_level``) until ``battery >= full``, whatever
-    its activation network says — so a recharge started is a recharge finished.
-    """
-
-    default_name = "recharge"
-    default_activation_inputs = ("ir[0:6]", "battery", "floor")
-
-    def __init__(
-        self,
-        *,
-        drives: Sequence[str] = ("wheels", "gripper"),
-        full: float = 0.99,
-        latch: bool = True,
-        latch_level: float = 0.9,
-        name: str | None = None,
-        activation_inputs: Sequence[str] | None = None,
-        time_slice: int | None = None,
-        recurrent: bool = True,
-        activation_params: Sequence[float] | None = None,
-    ) -> None:
-        super().__init__(
-            generator=FreezeGenerator(drives=drives, inputs=("battery", "floor")),
-            name=name,
-            activation_inputs=activation_inputs,
-            time_slice=time_slice,
-            recurrent=recurrent,
-            activation_params=activation_params,
-        )
-        self.full, self.latch, self.latch_level = float(full), bool(latch), float(latch_level)
-
-    def activation(self, inputs: Mapping[str, np.ndarray]) -> np.ndarray:
-        """Network level, held high while charging and not yet full."""
-        level = super().activation(inputs)
-        if not self.latch:
-            return level
-        charging = self.in_control & (inputs["battery"][:, 0] < self.full)
-        charging &= inputs["floor"][:, 0] > 0.5
-        return np.where(charging, np.maximum(level, self.latch_level), level)
-
-    @staticmethod
-    def suggested_activation_params() -> np.ndarray:
-        """Hand-set genes: active on the charger when the battery is below about 0.7."""
-        return np.array([0.0] * 6 + [-8.0, 8.0, 0.0, -2.5])
-

@@ -12,7 +12,7 @@ what lets the module re-adapt when the objects change size (fig. 1.21).
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 
 import numpy as np
 
@@ -21,7 +21,7 @@ from evosub.behaviours.channels import FRONT
 from evosub.behaviours.generators import GeneratorOutput, Scope
 from evosub.behaviours.geometry import population_vector, steer
 from evosub.behaviours.learning import LearningMode, LearningSwitch, ReinforcementWindow
-from evosub.behaviours.sequence import PhaseMachine, SequenceModule
+from evosub.behaviours.sequence import PhaseMachine
 
 IDLE, APPROACH, LOWER, PROBE, RETRACT, DONE = range(6)
 
@@ -45,6 +45,7 @@ class IdentifyLearner(PhaseMachine):
 
     phases = ("idle", "approach", "lower", "probe", "retract", "done")
     busy_phases = (APPROACH, LOWER, PROBE, RETRACT)
+    spent_phases = (DONE,)
 
     def __init__(
         self,
@@ -122,7 +123,7 @@ class IdentifyLearner(PhaseMachine):
     @property
     def done(self) -> np.ndarray:
         """``(P,)`` bool: the object in front has been explored."""
-        return self.phase == DONE
+        return self.spent
 
     def export_state(self) -> dict[str, np.ndarray]:
         """Current classifier weights ``(P, 9)`` (8 IR weights, then the bias)."""
@@ -219,86 +220,3 @@ class IdentifyLearner(PhaseMachine):
         err = np.where(learn, target - self.hypothesis, 0.0)
         self.weights += self.lr * err[:, None] * self._x
         self.switch.update(self.window)
-
-
-class Identify(SequenceModule):
-    """Tells graspable objects from walls by exploring them; emits ``identify.object_class``.
-
-    Its activation is floored while a probe is under way (see :class:`SequenceModule`)
-    and forced to 0 once the object in front has been explored (``idle_when_done``), so it
-    hands over to grasp / avoid instead of probing the same object forever.
-    """
-
-    default_name = "identify"
-    default_activation_inputs = ("ir", "barrier")
-    default_time_slice = 1
-
-    def __init__(
-        self,
-        *,
-        learning_rate: float = 0.5,
-        learning: LearningMode = "on",
-        resume_below: float = 0.0,
-        pause_above: float | None = None,
-        window: int = 30,
-        detect: float = 0.15,
-        near: float = 0.5,
-        approach_steps: int = 20,
-        lower_steps: int = 6,
-        probe_steps: int = 5,
-        retract_steps: int = 3,
-        speed: float = 0.3,
-        back_speed: float = 0.2,
-        idle_when_done: bool = True,
-        latch: bool = True,
-        latch_level: float = 0.9,
-        name: str | None = None,
-        activation_inputs: Sequence[str] | None = None,
-        time_slice: int | None = None,
-        recurrent: bool = True,
-        activation_params: Sequence[float] | None = None,
-    ) -> None:
-        gen = IdentifyLearner(
-            learning_rate=learning_rate,
-            learning=learning,
-            resume_below=resume_below,
-            pause_above=pause_above,
-            window=window,
-            detect=detect,
-            near=near,
-            approach_steps=approach_steps,
-            lower_steps=lower_steps,
-            probe_steps=probe_steps,
-            retract_steps=retract_steps,
-            speed=speed,
-            back_speed=back_speed,
-        )
-        super().__init__(
-            generator=gen,
-            latch=latch,
-            latch_level=latch_level,
-            name=name,
-            activation_inputs=activation_inputs,
-            time_slice=time_slice,
-            recurrent=recurrent,
-            activation_params=activation_params,
-        )
-        self.idle_when_done = bool(idle_when_done)
-
-    @property
-    def learner(self) -> IdentifyLearner:
-        """The adaptive generator (classifier weights, performance indicator)."""
-        assert isinstance(self.generator, IdentifyLearner)
-        return self.generator
-
-    def activation(self, inputs: Mapping[str, np.ndarray]) -> np.ndarray:
-        """Latched while probing; 0 once the object in front is explored."""
-        level = super().activation(inputs)
-        if self.idle_when_done:
-            level = np.where(self.learner.done, 0.0, level)
-        return level
-
-    @staticmethod
-    def suggested_activation_params() -> np.ndarray:
-        """Hand-set genes: active when something is in front and nothing is held."""
-        return np.array([6.0] * 6 + [0.0, 0.0, -8.0, 0.0, -1.5])

@@ -12,14 +12,13 @@ window of the reinforcements is the performance indicator.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from typing import Literal
 
 import numpy as np
 
 from evosub.behaviours.generators import Generator, GeneratorOutput, Scope
 from evosub.behaviours.learning import LearningMode, LearningSwitch, ReinforcementWindow
-from evosub.behaviours.module import Module
 
 ACTIONS = ("forward", "left", "right", "back")
 
@@ -158,63 +157,3 @@ class AvoidLearner(Generator):
         return GeneratorOutput(
             {"wheels": self.table[a]}, {"performance": self.window.mean[:, None]}
         )
-
-
-class Avoid(Module):
-    """Obstacle avoidance with the adaptive :class:`AvoidLearner` as generator."""
-
-    default_name = "avoid"
-    default_activation_inputs = ("ir",)
-
-    def __init__(
-        self,
-        *,
-        learning: LearningMode = "on",
-        learning_rate: float = 1.0,
-        penalty: float = 0.5,
-        beta: float = 1.0,
-        proximity: Literal["max", "sum"] = "max",
-        low: float = 0.1,
-        resume_below: float = 0.0,
-        pause_above: float | None = None,
-        window: int = 30,
-        speed: float = 0.5,
-        turn: float = 0.5,
-        name: str | None = None,
-        activation_inputs: Sequence[str] | None = None,
-        time_slice: int | None = None,
-        recurrent: bool = True,
-        activation_params: Sequence[float] | None = None,
-    ) -> None:
-        gen = AvoidLearner(
-            learning_rate=learning_rate,
-            penalty=penalty,
-            beta=beta,
-            proximity=proximity,
-            low=low,
-            learning=learning,
-            resume_below=resume_below,
-            pause_above=pause_above,
-            window=window,
-            speed=speed,
-            turn=turn,
-        )
-        super().__init__(
-            generator=gen,
-            name=name,
-            activation_inputs=activation_inputs,
-            time_slice=time_slice,
-            recurrent=recurrent,
-            activation_params=activation_params,
-        )
-
-    @property
-    def learner(self) -> AvoidLearner:
-        """The adaptive generator (weights, performance indicator, pause)."""
-        assert isinstance(self.generator, AvoidLearner)
-        return self.generator
-
-    @staticmethod
-    def suggested_activation_params() -> np.ndarray:
-        """Hand-set genes: active when the front IR sum exceeds about 0.3."""
-        return np.array([6.0] * 6 + [0.0, 0.0, 0.0, -2.0])

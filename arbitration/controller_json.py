@@ -1,32 +1,62 @@
 """JSON description of a built architecture, for saving evolved controllers and embedding.
 
-The dict holds only JSON types: module class (registry name or ``"package.module:Class"``),
-its constructor config, its activation genes, its generator genes and learned state (e.g.
-pretrained ``avoid`` weights) for one batch entry, and the links as edges by name. Loading
-needs numpy and networkx only; the loaded controller steps any batch size (usually 1).
+The dict holds only JSON types: each module's class (a preset's registry name, ``module``,
+or ``"package.module:Class"``), its config, its activation genes, its generator genes and
+learned state (e.g. pretrained ``avoid`` weights) for one batch entry, and the links as
+edges by name. Loading needs numpy and networkx only; the loaded controller steps any
+batch size (usually 1).
+
+This file knows the format, not the :class:`~evosub.arbitration.Controller`: it reads
+what :class:`SavedController` lists and decodes into :class:`ControllerParts`, which
+``Controller.from_dict`` assembles — so the import runs one way, controller → here.
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping
-from typing import TYPE_CHECKING, Any
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any, Protocol
 
 import numpy as np
 
-from evosub.behaviours.config import class_path, from_jsonable, to_jsonable
-from evosub.behaviours.registry import STOCK_MODULES, module_class
-
-if TYPE_CHECKING:
-    from evosub.arbitration.controller import Controller
+from evosub.behaviours import Module
+from evosub.behaviours.codec import module_from_jsonable, module_to_jsonable
 
 SCHEMA = "evosub.controller/1"
+"""Unchanged since the stock modules became presets: files of either code load in both."""
+
+
+class SavedController(Protocol):
+    """What :func:`controller_to_dict` reads of a controller."""
+
+    modules: tuple[Module, ...]
+    names: tuple[str, ...]
+    sensors: dict[str, int]
+    resources: tuple[str, ...]
+    weighted: bool
+    threshold: float
+
+    @property
+    def links(self) -> np.ndarray: ...  # noqa: D102
+
+
+@dataclass(frozen=True)
+class ControllerParts:
+    """A decoded controller file: the arguments of ``Controller(...)``."""
+
+    modules: list[Module]
+    links: list[tuple[Any, ...]]
+    sensors: dict[str, int]
+    resources: Sequence[str]
+    weighted: bool
+    threshold: float
 
 
 def _row(arr: np.ndarray, entry: int) -> np.ndarray:
     return arr[entry] if arr.shape[0] > 1 else arr[0]
 
 
-def controller_to_dict(ctl: Controller, entry: int = 0) -> dict[str, Any]:
+def controller_to_dict(ctl: SavedController, entry: int = 0) -> dict[str, Any]:
     """See :meth:`Controller.to_dict`.
 
     Raises:
@@ -35,7 +65,7 @@ def controller_to_dict(ctl: Controller, entry: int = 0) -> dict[str, Any]:
     """
     modules = []
     for m in ctl.modules:
-        config = m.get_config()
+        cls, config = module_to_jsonable(m)
         config["name"] = m.name
         config.pop("activation_params", None)
         gen_state = {
@@ -44,7 +74,7 @@ def controller_to_dict(ctl: Controller, entry: int = 0) -> dict[str, Any]:
         }
         modules.append(
             {
-                "class": class_path(type(m), STOCK_MODULES),
+                "class": cls,
                 "config": config,
                 "activation_params": _row(m.network.params, entry).tolist(),
                 "generator_params": (
@@ -73,21 +103,17 @@ def controller_to_dict(ctl: Controller, entry: int = 0) -> dict[str, Any]:
     }
 
 
-def controller_from_dict(data: Mapping[str, Any]) -> Controller:
-    """See :meth:`Controller.from_dict`.
+def decode_controller(data: Mapping[str, Any]) -> ControllerParts:
+    """The modules (genes and learned state installed) and settings of a controller file.
 
     Raises:
         ValueError: for an unknown schema version.
     """
-    from evosub.arbitration.controller import Controller
-
     if data.get("schema") != SCHEMA:
         raise ValueError(f"unsupported controller schema {data.get('schema')!r}; expected {SCHEMA}")
     modules = []
     for spec in data["modules"]:
-        cls = module_class(spec["class"])
-        config = {k: from_jsonable(v) for k, v in spec["config"].items()}
-        mod = cls(**config)
+        mod = module_from_jsonable(spec["class"], spec["config"])
         mod.set_params(np.asarray(spec["activation_params"], dtype=float))
         if spec.get("generator_params") is not None:
             mod.set_generator_params(np.asarray(spec["generator_params"], dtype=float))
@@ -95,15 +121,15 @@ def controller_from_dict(data: Mapping[str, Any]) -> Controller:
         if state:
             mod.generator.import_state(state)
         modules.append(mod)
-    links = [tuple(e) for e in data["links"]]
-    return Controller(
+    return ControllerParts(
         modules,
-        links,
-        sensors=data["sensors"],
+        [tuple(e) for e in data["links"]],
+        sensors=dict(data["sensors"]),
         resources=data["resources"],
         weighted=data["weighted"],
         threshold=data["threshold"],
     )
 
 
-__all__ = ["SCHEMA", "controller_from_dict", "controller_to_dict", "to_jsonable"]
+__all__ = ["SCHEMA", "ControllerParts", "SavedController", "controller_to_dict",
+           "decode_controller"]
