@@ -155,7 +155,8 @@ def test_bad_input_is_one_line_and_exit_status_two(tmp_path, capsys):
 
     assert main(["evolve", "collect", "--out", str(tmp_path / "b"), "--stage", "nope"]) == 2
     line = _error_line(capsys)  # a command-line name: no file line to blame
-    assert line == "--stage: 'nope' is not a stage of collect.yaml (expected one of: recharge, collect)"
+    assert line == ("--stage: 'nope' is not a stage of collect.yaml "
+                    "(expected one of: recharge, collect)")
 
     assert main(["evolve", "recharge", "--out", str(tmp_path / "c"),
                  "--set", "evolution.populaton=3"]) == 2
