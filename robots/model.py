@@ -211,14 +211,3 @@ class RobotModel:
     def sensor_height(self) -> float:
         """Height of the IR/light sensors above the floor."""
         return self.height / 2 if self.ir.height is None else self.ir.height
-
-    def body_velocity(self, wheels: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Forward speed (m/s) and yaw rate (rad/s) from wheel commands in [-1, 1].
-
-        ``wheels[..., 0]`` is the left wheel, ``wheels[..., 1]`` the right one
-        (seed 002 eq. 1).
-        """
-        w = np.clip(wheels, -1.0, 1.0) * self.max_speed
-        forward = 0.5 * (w[..., 0] + w[..., 1])
-        yaw_rate = (w[..., 1] - w[..., 0]) / self.axis
-        return forward, yaw_rate

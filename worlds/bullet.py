@@ -87,6 +87,7 @@ class BulletWorld:
         self._zone_enabled = np.tile(self.zones.enabled, (batch, 1))
         self._rngs: list[np.random.Generator] = [np.random.default_rng(0) for _ in range(batch)]
         self._obs: dict[str, np.ndarray] = {}
+        self._noise_rows: np.ndarray | None = None
         self.steps = 0
         self._closed = False
 
@@ -133,7 +134,19 @@ class BulletWorld:
         self._zone_enabled = np.where(fresh, self.zones.enabled, self._zone_enabled)
         if todo.all():
             self.steps = 0
-        return self._sense()
+            return self._sense()
+        # Only the restarted entries are read again: the others keep their readings (and
+        # their noise streams), so an entry never depends on another one being restarted.
+        before = self._obs
+        self._noise_rows = todo
+        try:
+            fresh_obs = self._sense()
+        finally:
+            self._noise_rows = None
+        keep = ~todo[:, None, None]
+        self._obs = {k: np.where(keep, before[k], v) if k in before else v
+                     for k, v in fresh_obs.items()}
+        return dict(self._obs)
 
     def step(self, commands: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
         """Advance every entry by one control step and return the new readings.
@@ -371,9 +384,13 @@ class BulletWorld:
         return out
 
     def _noisy(self, *channels: np.ndarray) -> tuple[np.ndarray, ...]:
-        """Per-entry noise from each entry's own generator (batch-invariant)."""
+        """Per-entry noise from each entry's own generator (batch-invariant); during a masked
+        reset only the restarted entries draw."""
         out = tuple(c.copy() for c in channels)
+        rows = self._noise_rows
         for i, rng in enumerate(self._rngs):
+            if rows is not None and not rows[i]:
+                continue
             for c in out:
                 c[i] = add_noise(c[i], self.scene.noise, rng)
         return out

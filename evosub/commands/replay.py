@@ -21,6 +21,7 @@ import numpy as np
 from evosub.arbitration import Controller
 from evosub.commands.episode import EpisodeTrace, run_episode
 from evosub.files import write_text
+from evosub.plots.trace import trace_png
 from evosub.plots.trajectory import activity_png, trajectory_png, trials_png, write_gif
 from evosub.spec.experiment import Experiment
 from evosub.worlds.episode import single_trial
@@ -89,8 +90,6 @@ class StateTrace:
 
     def write(self, folder: Path, dt: float, title: str) -> list[Path]:
         """``trace.csv`` and one ``trace_<module>.png`` per traced module; nothing if none."""
-        from evosub.plots.trace import trace_png
-
         if not self.series:
             untraced = ", ".join(f"{m.name} ({type(m.generator).__name__})"
                                  for m in self.controller.modules)

@@ -87,7 +87,7 @@ def _progress(row: dict[str, Any]) -> None:
 def _report(summary: Any) -> None:
     folder = summary.folder
     print(f"champion (stage {summary.champion_stage}): fitness {summary.champion_fitness:.4f}; "
-          f"{len(summary.rows)} generation(s), {summary.seconds:.1f} s evolving")
+          f"{len(summary.metrics)} generation(s), {summary.seconds:.1f} s evolving")
     if summary.target_reached_at is not None:
         print(f"target reached after {summary.target_reached_at} evaluations")
     for name in ("spec.yaml", "metrics.csv", "checkpoints", "champion.json", "fitness.png"):

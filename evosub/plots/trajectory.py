@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
+import imageio.v3 as iio
 import numpy as np
 from matplotlib.collections import LineCollection
 from matplotlib.patches import Circle, Rectangle
@@ -99,8 +100,6 @@ def trajectory_png(
 
 def write_gif(path: str | Path, frames: Sequence[np.ndarray], fps: float) -> Path:
     """Frames as an animated GIF (imageio), written atomically."""
-    import imageio.v3 as iio
-
     if not frames:
         raise ValueError("no frames to write")
     data = iio.imwrite("<bytes>", np.stack(frames), extension=".gif", duration=1000 / fps, loop=0)

@@ -122,7 +122,7 @@ class ChunkEvaluator:
 
     def evaluate(self, chunk: Chunk) -> ChunkResult:
         """Raw fitness ``(n, rows)`` of a chunk (rows = trials × epochs); idempotent."""
-        rows, seed = self.setup.rows, self.setup.run_seed
+        rows, seed = self.setup.episodes_per_genome, self.setup.run_seed
         epochs = self.setup.plan.epochs
         genes = np.repeat(np.asarray(chunk.genes, dtype=np.float64), rows, axis=0)
         seeds = [

@@ -47,7 +47,7 @@ class RunSummary:
     """What a finished (or resumed) run did."""
 
     folder: Path
-    rows: list[dict[str, Any]]
+    metrics: list[dict[str, Any]]  # metrics.csv: one row per generation
     champion_fitness: float
     champion_stage: str
     seconds: float
@@ -87,7 +87,7 @@ class Run:
         self.workers = workers
         self.progress = progress
         self.maps = genome_maps(self.spec)
-        self.rows: list[dict[str, Any]] = []
+        self.metrics: list[dict[str, Any]] = []
         self.elapsed = 0.0
         self.stage = 0
         self.optimiser: Optimiser | None = None
@@ -107,7 +107,7 @@ class Run:
         except (KeyError, IndexError, ValueError, TypeError) as exc:
             raise RunError(ckpt.path, f"does not fit this run's spec.yaml ({exc})") from None
         self.optimiser = optimiser
-        self.rows = list(meta["metrics"])
+        self.metrics = list(meta["metrics"])
         self.elapsed = float(meta["elapsed"])
         logger.info("resuming from %s (stage %s, generation %d)", ckpt.path.name,
                     self.spec.stages[self.stage].name, optimiser.generation)
@@ -118,10 +118,10 @@ class Run:
         arrays = state.pop("arrays")
         meta = {
             "stage": self.stage, "stage_name": self.spec.stages[self.stage].name,
-            "ga": state, "metrics": self.rows, "elapsed": self.elapsed,
+            "ga": state, "metrics": self.metrics, "elapsed": self.elapsed,
         }
-        self.folder.save_checkpoint(len(self.rows), meta, arrays)
-        self.folder.write_metrics(self.rows)
+        self.folder.save_checkpoint(len(self.metrics), meta, arrays)
+        self.folder.write_metrics(self.metrics)
 
     def _champion(self, controller: Controller) -> None:
         assert self.optimiser is not None and self.optimiser.champion is not None
@@ -142,7 +142,7 @@ class Run:
         })
 
     def plot(self) -> Path:
-        return fitness_png(self.folder.path / "fitness.png", [self.rows],
+        return fitness_png(self.folder.path / "fitness.png", [self.metrics],
                            title=f"{self.spec.name}: fitness (run seed {self.spec.evolution.seed})")
 
     # ------------------------------------------------------------------ loop
@@ -159,12 +159,12 @@ class Run:
                 )
         finally:
             evaluator.close()
-        if self.rows:
+        if self.metrics:
             self.plot()
         assert self.optimiser is not None
         champ = self.optimiser.champion
-        reached = [r["target_reached_at"] for r in self.rows if "target_reached_at" in r]
-        return RunSummary(self.folder.path, self.rows,
+        reached = [r["target_reached_at"] for r in self.metrics if "target_reached_at" in r]
+        return RunSummary(self.folder.path, self.metrics,
                           float("nan") if champ is None else champ.fitness,
                           self.spec.stages[self.stage].name, self.elapsed,
                           reached[0] if reached else None)
@@ -179,9 +179,9 @@ class Run:
         target = self.spec.evolution.target
         first = int(np.flatnonzero(np.asarray(fitness) >= target)[0])
         at = done + (first + 1) * rows
-        self.rows[-1]["target_reached_at"] = at
+        self.metrics[-1]["target_reached_at"] = at
         logger.info("target %g reached by genome %d of generation %d: %d evaluations", target,
-                    first, self.rows[-1]["generation"], at)
+                    first, self.metrics[-1]["generation"], at)
 
     def _run_stage(self, evaluator: Evaluator) -> None:
         spec, stage = self.spec, self.spec.stages[self.stage]
@@ -199,13 +199,13 @@ class Run:
         while optimiser.generation < budget and not self._reached_target():
             start = time.perf_counter()
             genes = optimiser.ask()
-            raw = evaluator.evaluate(genes, len(self.rows))
+            raw = evaluator.evaluate(genes, len(self.metrics))
             fitness = aggregate_fitness(raw[:, None, :], trials=spec.evolution.aggregate)
             stats = optimiser.tell(fitness)
             seconds = time.perf_counter() - start
             self.elapsed += seconds
-            done = self.rows[-1]["total_evaluations"] if self.rows else 0
-            self.rows.append({
+            done = self.metrics[-1]["total_evaluations"] if self.metrics else 0
+            self.metrics.append({
                 "stage": stage.name, "generation": stats.generation, "best": stats.best,
                 "mean": stats.mean, "median": stats.median, "std": stats.std,
                 "evaluations": int(raw.size), "total_evaluations": int(done + raw.size),
@@ -217,7 +217,7 @@ class Run:
             if optimiser.champion is not None:
                 self._champion(controller)
             if self.progress is not None:
-                self.progress({**self.rows[-1], "of": budget, "best_ever": stats.best_ever})
+                self.progress({**self.metrics[-1], "of": budget, "best_ever": stats.best_ever})
         self.plot()
 
 

@@ -55,7 +55,7 @@ class EvalSetup:
     signals: dict[str, str] = field(default_factory=dict)
 
     @property
-    def rows(self) -> int:
+    def episodes_per_genome(self) -> int:
         """Episodes (batch entries) per individual: trials × epochs, epoch = row % epochs."""
         return self.trials * self.plan.epochs
 

@@ -55,12 +55,12 @@ def _run(experiment_name: str, seed: int, generations: int | None) -> tuple[list
         evaluator.close()
     assert not errors
     print(f"\n{experiment_name} seed {seed}: {folder}")
-    for row in summary.rows:
+    for row in summary.metrics:
         print(f"  gen {row['generation']:>3}  best {row['best']:8.4f}  mean {row['mean']:8.4f}"
               f"  {row['evaluations'] / row['seconds']:6.1f} evals/s")
     print(f"  wall {summary.seconds:.0f} s; champion {summary.champion_fitness:.4f}, on "
           f"{len(FRESH)} fresh episodes/epochs {fresh.mean():.4f} ± {fresh.std():.4f}")
-    return summary.rows, fresh
+    return summary.metrics, fresh
 
 
 def test_r3_plastic_network_reaches_the_seeds_corridor_fitness():

@@ -53,11 +53,11 @@ def _rescore(experiment, folder: Path) -> np.ndarray:
 def _report(name: str, summary, rescored: np.ndarray) -> None:
     print(f"\n{name}: {summary.folder}")
     print(f"  {'stage':>9} {'gen':>4} {'best':>7} {'mean':>7} {'evals/s':>8}")
-    for row in summary.rows:
+    for row in summary.metrics:
         rate = row["evaluations"] / row["seconds"]
         print(f"  {row['stage']:>9} {row['generation']:>4} {row['best']:7.4f} {row['mean']:7.4f}"
               f" {rate:8.1f}")
-    evals = sum(r["evaluations"] for r in summary.rows)
+    evals = sum(r["evaluations"] for r in summary.metrics)
     print(f"  wall {summary.seconds:.1f} s, {evals} episodes, {evals / summary.seconds:.1f} "
           f"episodes/s; champion {summary.champion_fitness:.4f}, on {len(rescored)} fresh "
           f"episodes {rescored.mean():.4f} ± {rescored.std():.4f}")
@@ -83,7 +83,7 @@ def test_r1_recharge_beats_the_no_recharge_maximum():
         rescored = _rescore(experiment, summary.folder)
         _report(f"R1 seed {seed}", summary, rescored)
         ceiling = _no_recharge_ceiling(experiment)
-        reached.append(max(r["best"] for r in summary.rows) > ceiling)
+        reached.append(max(r["best"] for r in summary.metrics) > ceiling)
     print(f"\nR1: {sum(reached)} of {len(SEEDS)} seeds above {ceiling:.3f} (no-recharge maximum) "
           "within 20 generations")
     assert sum(reached) >= 2
@@ -95,7 +95,7 @@ def test_r2_collect_collects_and_releases_after_a_few_stage_two_generations():
         experiment, summary = _evolve("collect", seed)
         rescored = _rescore(experiment, summary.folder)
         _report(f"R2 seed {seed}", summary, rescored)
-        stage_two = [r for r in summary.rows if r["stage"] == "collect"]
+        stage_two = [r for r in summary.metrics if r["stage"] == "collect"]
         reached.append(max(r["best"] for r in stage_two) > 1.5)
     print(f"\nR2: {sum(reached)} of {len(SEEDS)} seeds above 1.5 in stage 2")
     assert sum(reached) >= 2
