@@ -13,14 +13,14 @@ controller (to check an architecture, or to write a champion) never opens a simu
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, TypeAlias
 
 from evosub.registry import Registry
 from evosub.worlds.pole import PoleConfig, PoleWorld
 from evosub.worlds.protocol import World
 from evosub.worlds.scene import SceneSpec
 
-WorldSpec = SceneSpec | PoleConfig
+WorldSpec: TypeAlias = SceneSpec | PoleConfig
 
 ENGINES: Registry[Any] = Registry("engine", {"pybullet": "evosub.worlds.bullet:BulletWorld"})
 
