@@ -69,7 +69,7 @@ def _replay(args: argparse.Namespace) -> int:
         return EXIT_BAD_INPUT
     experiment = load_experiment(args.file)
     result = replay(experiment, args.out, seed=args.seed, steps=args.steps, gif=args.gif,
-                    trace=args.trace, epoch=args.epoch)
+                    trace=args.trace, epoch=args.epoch, engine=args.engine)
     for line in result.lines(experiment.spec.name):
         print(line)
     for f in result.files:
@@ -165,6 +165,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--epoch", type=_epoch_index, default=0,
                    help="which epoch of the episode to play (its reward side; default 0)")
     p.add_argument("--gif", action="store_true", help="also write episode.gif")
+    p.add_argument("--engine", default=None,
+                   help="engine to replay on (default: the experiment's episode.engine)")
     p.add_argument(
         "--trace",
         action="store_true",

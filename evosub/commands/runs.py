@@ -25,8 +25,15 @@ from evosub.run.checks import check_runnable
 from evosub.run.evaluate import ChunkEvaluator
 from evosub.run.evolve import evolve, resume
 from evosub.run.folder import RunFolder
-from evosub.spec.experiment import Experiment, ExperimentSpec, check_experiment, experiment_path
+from evosub.spec.experiment import (
+    Experiment,
+    ExperimentSpec,
+    check_experiment,
+    experiment_path,
+    unknown_engine,
+)
 from evosub.spec.overrides import load_with_overrides
+from evosub.worlds.engines import ENGINES
 from evosub.worlds.scene import SceneSpec
 
 logger = logging.getLogger("evosub")
@@ -119,6 +126,8 @@ def run_replay(args: argparse.Namespace) -> int:
     seed = experiment.spec.episode.seed if args.seed is None else args.seed
     epoch = getattr(args, "epoch", 0)
     engine = getattr(args, "engine", None) or setup.engine
+    if engine not in ENGINES:
+        raise SpecError("--engine", 0, "", unknown_engine(engine))
     result = None
     if isinstance(setup.world, SceneSpec):  # a robot to record; the cart-pole has none
         out = Path(args.out) if args.out else Path(args.file) / "replay"

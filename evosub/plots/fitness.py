@@ -45,15 +45,18 @@ def fitness_png(
     staged = [_stages(rows) for rows in runs]
     names = [name for name, _ in staged[0]] if staged else []
     offset = 0
-    colours = {"best": "#1f77b4", "mean": "#ff7f0e"}
+    colours = {"best": "#1f77b4", "mean": "#ff7f0e", "validation": "#2ca02c"}
+    keys = ["best", "mean"]
+    if any("validation" in row for rows in runs for row in rows):
+        keys.append("validation")  # the generation's best on the fixed validation episodes
     for s, name in enumerate(names):
         per_run = [dict(st)[name] for st in staged if name in dict(st)]
         length = max(len(rows) for rows in per_run)
         x = offset + np.arange(length)
-        for key in ("best", "mean"):
+        for key in keys:
             values = np.full((len(per_run), length), np.nan)
             for r, rows in enumerate(per_run):
-                values[r, : len(rows)] = [row[key] for row in rows]
+                values[r, : len(rows)] = [row.get(key, np.nan) for row in rows]
             label = key if s == 0 else None
             if len(per_run) == 1:
                 ax.plot(x, values[0], color=colours[key], lw=1.6, label=label, marker=".")

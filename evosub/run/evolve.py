@@ -35,6 +35,7 @@ from evosub.run.evaluate import Evaluator
 from evosub.run.folder import RunError, RunFolder
 from evosub.run.optimisers import Optimiser, make_optimiser
 from evosub.run.setup import genome_maps, install, stage_setup
+from evosub.run.validation import ValidatedChampion, Validator
 from evosub.spec.experiment import Experiment, ExperimentSpec, check_experiment
 from evosub.spec.reader import dump, load
 
@@ -91,6 +92,7 @@ class Run:
         self.elapsed = 0.0
         self.stage = 0
         self.optimiser: Optimiser | None = None
+        self.validated: ValidatedChampion | None = None  # with evolution.validation
 
     # ------------------------------------------------------------------ state
     def restore(self) -> None:
@@ -107,6 +109,8 @@ class Run:
         except (KeyError, IndexError, ValueError, TypeError) as exc:
             raise RunError(ckpt.path, f"does not fit this run's spec.yaml ({exc})") from None
         self.optimiser = optimiser
+        if meta.get("validated") is not None:
+            self.validated = ValidatedChampion.from_state(meta["validated"], ckpt.arrays)
         self.metrics = list(meta["metrics"])
         self.elapsed = float(meta["elapsed"])
         logger.info("resuming from %s (stage %s, generation %d)", ckpt.path.name,
@@ -120,24 +124,42 @@ class Run:
             "stage": self.stage, "stage_name": self.spec.stages[self.stage].name,
             "ga": state, "metrics": self.metrics, "elapsed": self.elapsed,
         }
+        if self.validated is not None:
+            meta["validated"], more = self.validated.to_state()
+            arrays = {**arrays, **more}
         self.folder.save_checkpoint(len(self.metrics), meta, arrays)
         self.folder.write_metrics(self.metrics)
 
+    def champion(self) -> tuple[np.ndarray, float, dict[str, Any]] | None:
+        """The run's champion: genes, fitness, extra record fields — the best by validation
+        score when ``evolution.validation`` is set, else the optimiser's best ever."""
+        if self.spec.evolution.validation is not None:
+            v = self.validated
+            if v is None:
+                return None
+            return v.genes, v.validation, {"training_fitness": v.fitness,
+                                           "found_in_generation": v.generation}
+        champ = None if self.optimiser is None else self.optimiser.champion
+        return None if champ is None else (champ.genes, champ.fitness, {})
+
     def _champion(self, controller: Controller) -> None:
-        assert self.optimiser is not None and self.optimiser.champion is not None
-        champ = self.optimiser.champion
+        assert self.optimiser is not None
+        best = self.champion()
+        if best is None:
+            return
+        genes, fitness, extra = best
         gmap = self.maps[self.stage]
-        install(controller, gmap, champ.genes[None])
+        install(controller, gmap, genes[None])
         controller.reset(1)  # learned generator state exists from a reset on (its start value)
         stage = self.spec.stages[self.stage]
         meta = {"experiment": self.spec.name, "stage": stage.name,
-                "fitness": champ.fitness, "run_seed": self.spec.evolution.seed}
-        save_genome(self.folder.path / "champion.genome.json", gmap.layout, champ.genes, meta)
+                "fitness": fitness, "run_seed": self.spec.evolution.seed, **extra}
+        save_genome(self.folder.path / "champion.genome.json", gmap.layout, genes, meta)
         self.folder.write_champion({
             **meta,
             "stage_index": self.stage,
             "generations": self.optimiser.generation,
-            "genome": genome_to_dict(gmap.layout, champ.genes, meta),
+            "genome": genome_to_dict(gmap.layout, genes, meta),
             "controller": controller.to_dict(),
         })
 
@@ -154,6 +176,7 @@ class Run:
                 if self.stage + 1 == len(self.spec.stages):
                     break
                 self.stage += 1
+                self.validated = None  # a stage's champion is of its own genome layout
                 self.optimiser = make_optimiser(
                     self.experiment, self.maps[self.stage], self.stage, self.optimiser
                 )
@@ -161,11 +184,10 @@ class Run:
             evaluator.close()
         if self.metrics:
             self.plot()
-        assert self.optimiser is not None
-        champ = self.optimiser.champion
+        best = self.champion()
         reached = [r["target_reached_at"] for r in self.metrics if "target_reached_at" in r]
         return RunSummary(self.folder.path, self.metrics,
-                          float("nan") if champ is None else champ.fitness,
+                          float("nan") if best is None else best[1],
                           self.spec.stages[self.stage].name, self.elapsed,
                           reached[0] if reached else None)
 
@@ -196,6 +218,21 @@ class Run:
         setup = stage_setup(self.experiment, self.stage, gmap=self.maps[self.stage])
         controller = setup.controller()  # writes champion.json: no world needed
         evaluator.configure(setup)
+        check = spec.evolution.validation
+        validator = None if check is None else Validator(
+            setup, check, spec.evolution.aggregate, self.stage)
+        try:
+            self._generations(evaluator, validator, controller, budget)
+        finally:
+            if validator is not None:
+                validator.close()
+        self.plot()
+
+    def _generations(self, evaluator: Evaluator, validator: Validator | None,
+                     controller: Controller, budget: int) -> None:
+        spec, stage = self.spec, self.spec.stages[self.stage]
+        optimiser = self.optimiser
+        assert optimiser is not None
         while optimiser.generation < budget and not self._reached_target():
             start = time.perf_counter()
             genes = optimiser.ask()
@@ -211,14 +248,19 @@ class Run:
                 "evaluations": int(raw.size), "total_evaluations": int(done + raw.size),
                 "nonfinite": stats.n_nonfinite, "seconds": seconds,
             })
+            if validator is not None:
+                checked, self.validated, errors = validator.validate(
+                    genes, fitness, stats.generation, self.validated)
+                for error in errors:
+                    logger.error("generation %d: a validation episode failed:\n%s",
+                                 stats.generation, error)
+                self.metrics[-1].update(checked)
             if self._reached_target():  # for the first time: the loop stops here
                 self._record_target(fitness, raw.shape[1], done)
             self._checkpoint()
-            if optimiser.champion is not None:
-                self._champion(controller)
+            self._champion(controller)
             if self.progress is not None:
                 self.progress({**self.metrics[-1], "of": budget, "best_ever": stats.best_ever})
-        self.plot()
 
 
 def evolve(experiment: Experiment, out: str | Path, workers: int = 1,

@@ -46,6 +46,8 @@ METRICS_COLUMNS = (
     "stage", "generation", "best", "mean", "median", "std", "evaluations", "total_evaluations",
     "nonfinite", "seconds",
 )
+OPTIONAL_COLUMNS = ("validation", "transfer_gap")
+"""Written when the rows have them (``evolution.validation``)."""
 _CKPT = re.compile(r"^ckpt-(\d{6,})\.json$")
 
 
@@ -119,11 +121,13 @@ class RunFolder:
 
     def write_metrics(self, rows: Sequence[Mapping[str, Any]]) -> Path:
         """Rewrite ``metrics.csv`` from the rows (the checkpoint holds them all)."""
+        columns = METRICS_COLUMNS + tuple(
+            k for k in OPTIONAL_COLUMNS if any(k in row for row in rows))
         buf = io.StringIO()
-        writer = csv.DictWriter(buf, fieldnames=METRICS_COLUMNS, lineterminator="\n")
+        writer = csv.DictWriter(buf, fieldnames=columns, lineterminator="\n")
         writer.writeheader()
         for row in rows:
-            writer.writerow({k: _cell(row[k]) for k in METRICS_COLUMNS})
+            writer.writerow({k: _cell(row.get(k, float("nan"))) for k in columns})
         return write_text(self.path / "metrics.csv", buf.getvalue())
 
     def read_metrics(self) -> list[dict[str, Any]]:
@@ -139,6 +143,7 @@ class RunFolder:
                 out.append({
                     "stage": row["stage"], "generation": int(row["generation"]),
                     **{k: float(row[k]) for k in METRICS_COLUMNS[2:]},
+                    **{k: float(row[k]) for k in OPTIONAL_COLUMNS if row.get(k)},
                 })
             except (KeyError, ValueError, TypeError):
                 raise RunError(path, "not an evosub metrics file (bad row or header)") from None

@@ -23,6 +23,7 @@ from evosub.errors import SpecValueError
 from evosub.evolution import make_selection
 from evosub.evolution.variation import check_crossover, check_mutations
 from evosub.genomes import MAX_BITS
+from evosub.worlds.engines import ENGINES
 from evosub.worlds.tasks import Task, TaskError, make_task, task_class, task_params
 
 
@@ -143,6 +144,32 @@ class ESPSpec:
 
 
 @dataclass(frozen=True)
+class ValidationSpec:
+    """Each generation's best re-scored on fixed episodes: ``evolution.validation``.
+
+    After every generation the ``top`` individuals by training fitness are evaluated again on
+    ``episodes`` validation episodes — the same episodes every generation, seeded apart from
+    every training episode — on ``engine`` (default: the experiment's own). The run's champion
+    is the best by that validation score, not by one lucky training evaluation; ``metrics.csv``
+    gains the validation score of the generation's best and the transfer gap (training fitness
+    minus validation score, averaged over the ``top``). With a fast engine for evolution and
+    ``engine: pybullet`` here, the gap is what moving to the physics reference costs.
+    """
+
+    top: int = 3
+    episodes: int = 10
+    engine: str | None = None
+
+    def __post_init__(self) -> None:
+        for key in ("top", "episodes"):
+            if getattr(self, key) < 1:
+                raise SpecValueError(key, f"must be >= 1, got {getattr(self, key)}")
+        if self.engine is not None and self.engine not in ENGINES:
+            raise SpecValueError("engine", f"unknown engine {self.engine!r} (expected one of: "
+                                 f"{', '.join(ENGINES)})")
+
+
+@dataclass(frozen=True)
 class EvolutionSpec:
     """The GA and its budget.
 
@@ -175,6 +202,7 @@ class EvolutionSpec:
     optimiser: Literal["ga", "esp"] = "ga"
     esp: ESPSpec = field(default_factory=ESPSpec)
     target: float | None = None
+    validation: ValidationSpec | None = None
 
     def __post_init__(self) -> None:
         if self.optimiser == "esp" and self.genome.encoding != "real":

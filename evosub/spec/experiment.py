@@ -15,6 +15,7 @@ from pathlib import Path
 
 from evosub.arbitration import Controller
 from evosub.errors import Source, SpecError, SpecValueError
+from evosub.registry import unknown_name_hint
 from evosub.spec.architecture import ArchitectureSpec, build_controller, check_architecture
 from evosub.spec.evolution import (
     EvolutionSpec,
@@ -149,8 +150,15 @@ class Experiment:
         return self.spec.episode.plan() if steps is None else single_trial(steps)
 
     def make_world(self, batch: int = 1, engine: str | None = None) -> World:
-        """``batch`` copies of :attr:`world` on ``engine`` (default: the experiment's)."""
-        return make_world(self.world, batch, engine or self.spec.episode.engine)
+        """``batch`` copies of :attr:`world` on ``engine`` (default: the experiment's).
+
+        Raises:
+            SpecError: ``engine`` is not a registered engine (it came from the command line).
+        """
+        engine = engine or self.spec.episode.engine
+        if engine not in ENGINES:
+            raise SpecError("--engine", 0, "", unknown_engine(engine))
+        return make_world(self.world, batch, engine)
 
     def make_controller(self) -> Controller:
         """The whole architecture, built for the body of :attr:`world` (none is opened)."""
@@ -158,6 +166,11 @@ class Experiment:
         return build_controller(
             self.spec.architecture, channels, actuators, self.source, ("architecture",)
         )
+
+
+def unknown_engine(name: str) -> str:
+    """The message for an engine name no registry entry has."""
+    return f"unknown engine {name!r} ({unknown_name_hint(name, sorted(ENGINES))})"
 
 
 def body(world: WorldSpec, task: TaskSpec) -> tuple[dict[str, int], tuple[str, ...]]:

@@ -1,0 +1,95 @@
+"""Re-scoring each generation's best on fixed episodes (``evolution.validation``).
+
+Training fitness is one evaluation on the generation's own episodes: a lucky draw can top a
+generation (seed 004's "clock" champions do). The :class:`Validator` evaluates the generation's
+best ``top`` again on ``episodes`` fixed validation episodes — seeded by
+``SeedSequence([run_seed, VALIDATION_TAG, stage, row])``, so every generation meets the same
+ones and none of them is a training episode — on the validation engine, in the calling process
+(a few dozen episodes a generation). :class:`ValidatedChampion` keeps the best by that score;
+it is what the run writes as its champion.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from typing import Any
+
+import numpy as np
+
+from evosub.evolution import aggregate_fitness
+from evosub.run.evaluate import ChunkEvaluator
+from evosub.run.setup import EvalSetup
+from evosub.spec.evolution import ValidationSpec
+
+VALIDATION_TAG = 2**32 - 2
+
+
+@dataclass
+class ValidatedChampion:
+    """The best individual of a stage by validation score."""
+
+    genes: np.ndarray
+    validation: float
+    fitness: float  # its training fitness in the generation it was found
+    generation: int
+
+    def to_state(self) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
+        """JSON fields and arrays for a checkpoint."""
+        meta = {"validation": self.validation, "fitness": self.fitness,
+                "generation": self.generation}
+        return meta, {"validated/genes": self.genes.copy()}
+
+    @classmethod
+    def from_state(cls, meta: dict[str, Any], arrays: dict[str, np.ndarray]) -> ValidatedChampion:
+        return cls(np.asarray(arrays["validated/genes"], dtype=np.float64),
+                   float(meta["validation"]), float(meta["fitness"]), int(meta["generation"]))
+
+
+class Validator:
+    """Scores genomes on a stage's fixed validation episodes."""
+
+    def __init__(self, setup: EvalSetup, spec: ValidationSpec, aggregate: str, stage: int) -> None:
+        self.spec = spec
+        self.aggregate = aggregate
+        self.setup = replace(setup, engine=spec.engine or setup.engine, trials=spec.episodes)
+        rows = self.setup.episodes_per_genome
+        epochs = self.setup.plan.epochs
+        # entropy, not SeedSequence objects: spawning children from a SeedSequence changes it,
+        # so every episode gets a fresh one (as every training episode does)
+        self._entropy = [[setup.run_seed, VALIDATION_TAG, stage, r] for r in range(rows)]
+        self._epochs = [r % epochs for r in range(rows)]
+        self._evaluator = ChunkEvaluator(self.setup)
+
+    def score(self, genes: np.ndarray) -> tuple[np.ndarray, list[str]]:
+        """``(K,)`` validation scores of genomes ``(K, L)`` and any evaluation errors."""
+        k, rows = genes.shape[0], len(self._entropy)
+        seeds = [np.random.SeedSequence(e) for _ in range(k) for e in self._entropy]
+        raw, errors = self._evaluator.fitness_for_seeds(
+            np.repeat(np.asarray(genes, dtype=np.float64), rows, axis=0), seeds, self._epochs * k
+        )
+        return aggregate_fitness(raw.reshape(k, 1, rows), trials=self.aggregate), errors
+
+    def validate(
+        self, genes: np.ndarray, fitness: np.ndarray, generation: int,
+        best: ValidatedChampion | None,
+    ) -> tuple[dict[str, float], ValidatedChampion | None, list[str]]:
+        """Score the generation's ``top`` by ``fitness``; the metrics and the new best.
+
+        Returns ``({"validation": score of the generation's best, "transfer_gap": mean
+        training − validation over the top}, the best so far, errors)``.
+        """
+        ranked = np.where(np.isfinite(fitness), fitness, -np.inf)
+        top = np.argsort(-ranked, kind="stable")[: self.spec.top]
+        scores, errors = self.score(genes[top])
+        finite = np.isfinite(scores) & np.isfinite(ranked[top])
+        gap = float(np.mean(ranked[top][finite] - scores[finite])) if finite.any() else np.nan
+        metrics = {"validation": float(scores[0]), "transfer_gap": gap}
+        candidates = np.where(np.isfinite(scores), scores, -np.inf)
+        j = int(np.argmax(candidates))
+        if np.isfinite(candidates[j]) and (best is None or candidates[j] > best.validation):
+            best = ValidatedChampion(genes[top[j]].copy(), float(candidates[j]),
+                                     float(ranked[top[j]]), generation)
+        return metrics, best, errors
+
+    def close(self) -> None:
+        self._evaluator.close()

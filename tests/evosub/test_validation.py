@@ -1,0 +1,48 @@
+"""evolution.validation: each generation's best re-scored on fixed episodes; the champion is the
+best by that score; metrics.csv and checkpoints carry it; resume stays bit-identical."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+from run_folder import metrics
+
+from evosub.cli import main
+from evosub.genomes import genome_from_dict
+from evosub.run.champion import load_champion
+from evosub.run.validation import Validator
+
+POLE = ["--generations", "3", "--set", "task.params.max_steps=150",
+        "--set", "task.params.initial_angle_spread_deg=3.0",
+        "--set", "evolution.target=null",
+        "--set", "evolution.validation={top: 4, episodes: 3}"]
+
+
+def test_the_champion_is_the_best_by_validation_score_and_resume_keeps_it(tmp_path):
+    out = tmp_path / "pole"
+    assert main(["evolve", "esp_double_pole", "--out", str(out), *POLE]) == 0
+    rows = metrics(out)
+    assert all("validation" in r and "transfer_gap" in r for r in rows)
+    record = json.loads((out / "champion.json").read_text())
+    assert "training_fitness" in record and "found_in_generation" in record
+    # the champion's recorded fitness is its score on the validation episodes, rescored here
+    champion = load_champion(out)
+    check = champion.experiment.spec.evolution.validation
+    validator = Validator(champion.setup, check, "mean", champion.stage)
+    try:
+        score, errors = validator.score(champion.genes[None])
+    finally:
+        validator.close()
+    assert not errors and score[0] == record["fitness"]
+    # no generation's best scored better on the validation episodes than the champion, and
+    # here the training best (150 steps) is not the one kept: it validated worse
+    assert record["fitness"] >= max(float(r["validation"]) for r in rows)
+    assert record["training_fitness"] < max(float(r["best"]) for r in rows)
+    np.testing.assert_array_equal(genome_from_dict(record["genome"]).genes, champion.genes)
+
+    again = tmp_path / "again"
+    assert main(["evolve", "esp_double_pole", "--out", str(again), *POLE[:1], "2", *POLE[2:]]) == 0
+    assert main(["resume", str(again), "--generations", "3"]) == 0
+    assert metrics(again) == rows
+    assert json.loads((again / "champion.json").read_text())["genome"] == record["genome"]
