@@ -19,9 +19,9 @@ import statistics
 import time
 
 import numpy as np
-import pybullet as pb
 
 from evosub import load_world
+from evosub.robots.physics import pb
 from evosub.worlds.build import build_client
 from evosub.worlds.bullet import BulletWorld
 

@@ -17,9 +17,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import pybullet as pb
-
 from evosub.robots.model import RobotModel
+from evosub.robots.physics import pb
 
 SCENE_GROUP = 1
 ALL_GROUPS = 0x7FFFFFFF

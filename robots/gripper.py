@@ -15,10 +15,10 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
-import pybullet as pb
 
 from evosub.robots.body import Body
 from evosub.robots.model import GripperSpec
+from evosub.robots.physics import pb
 
 ARM_DOWN = 0.95  # the arm counts as lowered (grasping possible) from here
 CLOSED = 0.95  # fingers count as closed from here…

@@ -12,9 +12,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-import pybullet as pb
 
 from evosub.robots.body import ALL_GROUPS, SCENE_GROUP, Body, create_body
+from evosub.robots.physics import pb
 from evosub.worlds.scene import SceneSpec
 
 FLOOR_COLOUR = (1.0, 1.0, 1.0, 1.0)

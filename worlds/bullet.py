@@ -15,11 +15,11 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 
 import numpy as np
-import pybullet as pb
 
 from evosub.robots.body import CLEARANCE, ray_mask
 from evosub.robots.gripper import GripperBank
 from evosub.robots.model import RobotModel
+from evosub.robots.physics import pb
 from evosub.robots.sensors import add_noise
 from evosub.worlds.build import Client, build_client
 from evosub.worlds.engines import interface

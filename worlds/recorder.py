@@ -14,8 +14,8 @@ import io
 from collections.abc import Mapping
 
 import numpy as np
-import pybullet as pb
 
+from evosub.robots.physics import pb
 from evosub.worlds.protocol import World
 
 

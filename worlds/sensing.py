@@ -13,9 +13,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import pybullet as pb
 
 from evosub.robots.model import CameraSpec, GripperSpec, RobotModel
+from evosub.robots.physics import pb
 from evosub.robots.sensors import ir_readings, light_readings
 
 LIT = 1.0 - 1e-6  # a light ray that reaches this fraction met nothing on its way
