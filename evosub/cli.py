@@ -18,6 +18,7 @@ from collections.abc import Callable
 
 import numpy as np
 
+from evosub import __version__
 from evosub.errors import SpecError
 
 EXIT_BAD_INPUT = 2
@@ -146,7 +147,13 @@ def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="evosub",
         description="Evolved subsumption-style behaviour architectures for mobile robots.",
+        allow_abbrev=False,
     )
+    parser.add_argument("--version", action="version", version=f"evosub {__version__}")
+    parser.add_argument("-q", "--quiet", action="store_true",
+                        help="warnings and errors only (no progress lines)")
+    parser.add_argument("-v", "--verbose", action="store_true",
+                        help="also log what evosub does (resumes, targets, workers)")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     from evosub.commands.runs import add_commands
 
@@ -208,6 +215,13 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=0, help="episode seed (default 0)")
     p.add_argument("--no-gif", action="store_true", help="skip the GIF")
     p.set_defaults(func=_demo)
+    for command in sub.choices.values():  # "--generation 2" must not pass for --generations
+        command.allow_abbrev = False
+        # -q / -v work after the command too; SUPPRESS keeps the global value when absent
+        command.add_argument("-q", "--quiet", action="store_true", default=argparse.SUPPRESS,
+                             help="warnings and errors only (no progress lines)")
+        command.add_argument("-v", "--verbose", action="store_true", default=argparse.SUPPRESS,
+                             help="also log what evosub does")
     return parser
 
 
@@ -215,7 +229,7 @@ def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``evosub`` console script."""
     args = _parser().parse_args(argv)
     func: Callable[[argparse.Namespace], int] = args.func
-    _log_warnings_to_stderr()
+    _log_to_stderr(logging.INFO if args.verbose else logging.WARNING)
     try:
         return func(args)
     except SpecError as exc:
@@ -236,13 +250,18 @@ class _StderrHandler(logging.Handler):
             self.handleError(record)
 
 
-def _log_warnings_to_stderr() -> None:
-    """Warnings of evosub's loggers (failed evaluations, damaged checkpoints) on stderr, once."""
+def _log_to_stderr(level: int) -> None:
+    """evosub's log records from ``level`` up (warnings: failed evaluations, damaged
+    checkpoints; with ``-v`` also what it does) on stderr, one handler only."""
     log = logging.getLogger("evosub")
-    if not any(isinstance(h, _StderrHandler) for h in log.handlers):
-        handler = _StderrHandler(logging.WARNING)
+    handler = next((h for h in log.handlers if isinstance(h, _StderrHandler)), None)
+    if handler is None:
+        handler = _StderrHandler(level)
         handler.setFormatter(logging.Formatter("%(levelname)s: %(message)s"))
         log.addHandler(handler)
+    handler.setLevel(level)
+    if level < logging.WARNING and (log.level == logging.NOTSET or log.level > level):
+        log.setLevel(level)
 
 
 if __name__ == "__main__":

@@ -37,6 +37,7 @@ from evosub.worlds.engines import ENGINES
 from evosub.worlds.scene import SceneSpec
 
 logger = logging.getLogger("evosub")
+EXIT_INTERRUPTED = 130
 
 
 def prepare_experiment(
@@ -105,16 +106,33 @@ def cmd_evolve(args: argparse.Namespace) -> int:
     experiment = prepare_experiment(args.file, args.set, args.seed, args.generations,
                                     args.population, args.stage)
     out = args.out or str(Path("runs") / experiment.spec.name)
-    summary = evolve(experiment, out, workers=args.workers, progress=_progress, force=args.force)
+    progress = None if args.quiet else _progress
+    try:
+        summary = evolve(experiment, out, workers=args.workers, progress=progress,
+                         force=args.force)
+    except KeyboardInterrupt:
+        return _interrupted(out)
     _report(summary)
     return 0
 
 
 def cmd_resume(args: argparse.Namespace) -> int:
-    summary = resume(args.dir, workers=args.workers, generations=args.generations,
-                     progress=_progress)
+    try:
+        summary = resume(args.dir, workers=args.workers, generations=args.generations,
+                         progress=None if args.quiet else _progress)
+    except KeyboardInterrupt:
+        return _interrupted(args.dir)
     _report(summary)
     return 0
+
+
+def _interrupted(out: str | Path) -> int:
+    """Ctrl-C: one line saying how far the run got and how to continue it; exit status 130."""
+    folder = RunFolder(out)
+    done = len(folder.read_metrics()) if (folder.path / "metrics.csv").exists() else 0
+    where = f"after generation {done}" if done else "before the first generation finished"
+    print(f"interrupted {where}; continue with: evosub resume {folder.path}", file=sys.stderr)
+    return EXIT_INTERRUPTED
 
 
 def run_replay(args: argparse.Namespace) -> int:
@@ -188,6 +206,17 @@ def cmd_plot(args: argparse.Namespace) -> int:
     return 0
 
 
+def positive_int(text: str) -> int:
+    """An argparse type: an integer >= 1 (anything else is a usage error, exit 2)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {value}")
+    return value
+
+
 def add_commands(sub: Any) -> None:
     """Register ``evolve``, ``resume`` and ``plot`` on the CLI's subparsers."""
     p = sub.add_parser("evolve", help="evolve an experiment's architecture, stage by stage")
@@ -196,7 +225,8 @@ def add_commands(sub: Any) -> None:
     p.add_argument("--seed", type=int, default=None, help="run seed (evolution.seed)")
     p.add_argument("--generations", type=int, default=None, help="generations of every stage")
     p.add_argument("--population", type=int, default=None, help="population size")
-    p.add_argument("--workers", type=int, default=1, help="worker processes (default 1)")
+    p.add_argument("--workers", type=positive_int, default=1,
+                   help="worker processes (default 1)")
     p.add_argument("--stage", default=None, help="stop after this stage")
     p.add_argument("--set", action="append", metavar="KEY.PATH=VALUE",
                    help="change one setting, e.g. evolution.trials=2 (repeatable)")
@@ -207,7 +237,8 @@ def add_commands(sub: Any) -> None:
     p.add_argument("dir", help="run folder")
     p.add_argument("--generations", type=int, default=None,
                    help="new budget of the stage in progress (and later stages)")
-    p.add_argument("--workers", type=int, default=1, help="worker processes (default 1)")
+    p.add_argument("--workers", type=positive_int, default=1,
+                   help="worker processes (default 1)")
     p.set_defaults(func=cmd_resume)
 
     p = sub.add_parser("plot", help="fitness curves of one or more run folders")

@@ -10,6 +10,7 @@ calls.
 from __future__ import annotations
 
 import multiprocessing as mp
+import signal
 import traceback
 from multiprocessing.connection import Connection
 from typing import Any, Protocol
@@ -54,7 +55,12 @@ class InProcessBackend:
 
 
 def _worker_main(conn: Connection) -> None:
-    """A worker process: one :class:`ChunkEvaluator`, driven by messages on ``conn``."""
+    """A worker process: one :class:`ChunkEvaluator`, driven by messages on ``conn``.
+
+    Ctrl-C goes to the whole process group: a worker ignores it and lets the parent stop the
+    run (one line, a resumable checkpoint) and close the pool.
+    """
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     evaluator: ChunkEvaluator | None = None
     try:
         while True:

@@ -1,0 +1,55 @@
+"""The CLI as a user runs it: a real process, its real stderr (pybullet prints from C, which
+in-process tests cannot see), its exit status, and Ctrl-C."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+EVOSUB = [sys.executable, "-m", "evosub.cli"]
+
+
+def run(*args: str, timeout: float = 120) -> subprocess.CompletedProcess:
+    return subprocess.run([*EVOSUB, *args], capture_output=True, text=True, timeout=timeout)
+
+
+def test_a_bad_file_is_one_stderr_line_and_exit_two_even_after_pybullet_loaded(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("name: x\nworld: recharge\narchitecture: {modules: [{type: wandr}]}\n")
+    done = run("replay", str(bad), "--out", str(tmp_path / "out"))
+    lines = done.stderr.splitlines()
+    assert done.returncode == 2 and len(lines) == 1, done.stderr
+    assert lines[0].startswith(f"{bad}:3:") and "wandr" in lines[0]
+    ok = run("validate", "recharge")
+    assert (ok.returncode, ok.stdout, ok.stderr) == (0, "ok (experiment)\n", "")
+
+
+def test_version_abbreviations_and_worker_counts():
+    assert run("--version").stdout.strip().startswith("evosub ")
+    short = run("evolve", "recharge", "--generation", "2")
+    assert short.returncode == 2 and "unrecognized arguments: --generation" in short.stderr
+    zero = run("evolve", "recharge", "--workers", "0")
+    assert zero.returncode == 2 and "--workers: expected an integer >= 1, got 0" in zero.stderr
+
+
+def test_ctrl_c_stops_the_run_with_one_line_and_a_resume_hint(tmp_path):
+    out = tmp_path / "run"
+    proc = subprocess.Popen(
+        [*EVOSUB, "evolve", "esp_double_pole", "--out", str(out), "--workers", "2",
+         "--generations", "60", "-q"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True,
+    )
+    deadline = time.monotonic() + 90
+    while not (out / "metrics.csv").exists() and time.monotonic() < deadline:
+        time.sleep(0.2)
+    os.killpg(proc.pid, signal.SIGINT)  # as a terminal's Ctrl-C: the parent and its workers
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130
+    assert err.count("\n") == 1 and "Traceback" not in err, err
+    assert err.startswith("interrupted after generation ")
+    assert err.rstrip().endswith(f"continue with: evosub resume {out}")
+    assert run("resume", str(out), "--generations", "1", "-q").returncode == 0
+
