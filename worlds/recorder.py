@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import csv
 import io
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 
 import numpy as np
 
@@ -49,8 +49,10 @@ class EpisodeRecorder:
         robot: int = 0,
         frames_every: int = 0,
         frame_size: int = 320,
+        renderer: Callable[[], np.ndarray] | None = None,
     ) -> None:
         self.world = world
+        self.renderer = renderer
         self.entry = entry
         self.robot = robot
         self.frames_every = frames_every
@@ -106,14 +108,17 @@ class EpisodeRecorder:
         return np.array([r[name] for r in self.rows])
 
     def render(self) -> np.ndarray:
-        """A top-down RGB frame of the entry's client (pybullet's tiny renderer)."""
+        """A top-down RGB frame: the ``renderer`` given, else the entry's pybullet client
+        through pybullet's tiny renderer."""
+        if self.renderer is not None:
+            return self.renderer()
         x0, x1, y0, y1 = view_bounds(self.world)
         cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
         half = max(x1 - x0, y1 - y0) / 2
         height = half / np.tan(np.radians(15.0))
         view = pb.computeViewMatrix((cx, cy, height), (cx, cy, 0.0), (0.0, 1.0, 0.0))
         proj = pb.computeProjectionMatrixFOV(30.0, 1.0, height * 0.5, height * 1.5)
-        cid = self.world.client_ids[self.entry]
+        cid = self.world.client_ids[self.entry]  # type: ignore[attr-defined]
         _, _, rgba, _, _ = pb.getCameraImage(
             self.frame_size,
             self.frame_size,

@@ -22,7 +22,13 @@ from evosub.arbitration import Controller
 from evosub.commands.episode import EpisodeTrace, run_episode
 from evosub.files import write_text
 from evosub.plots.trace import trace_png
-from evosub.plots.trajectory import activity_png, trajectory_png, trials_png, write_gif
+from evosub.plots.trajectory import (
+    activity_png,
+    scene_frame,
+    trajectory_png,
+    trials_png,
+    write_gif,
+)
 from evosub.spec.experiment import Experiment
 from evosub.worlds.episode import single_trial
 from evosub.worlds.recorder import EpisodeRecorder
@@ -181,7 +187,17 @@ def replay(
         ctl = controller if controller is not None else experiment.make_controller()
         dt = scene.control_dt
         frames_every = max(1, int(round(0.3 / dt))) if gif else 0
-        recorder = EpisodeRecorder(world, frames_every=frames_every)
+        renderer = None
+        if not hasattr(world, "client_ids"):  # an engine without a renderer: matplotlib
+
+            def renderer() -> np.ndarray:
+                row = recorder.rows[-1]
+                caption = (f"t {row['time']:.1f} s  battery {row.get('battery', 0.0):.2f}  "
+                           f"wheels: {row.get('winner.wheels') or '-'}")
+                objects = world.object_positions()[0] if scene.objects else None
+                return scene_frame(scene, world.poses()[0], objects, caption)
+
+        recorder = EpisodeRecorder(world, frames_every=frames_every, renderer=renderer)
         activations = EpisodeTrace()
         states = StateTrace(ctl) if trace else None
 

@@ -98,6 +98,39 @@ def trajectory_png(
     return save_figure(fig, path)
 
 
+def scene_frame(
+    scene: SceneSpec,
+    poses: np.ndarray,
+    objects: np.ndarray | None = None,
+    caption: str = "",
+    size: int = 320,
+) -> np.ndarray:
+    """A top-down RGB frame ``(size, size, 3)``: the scene, each robot (a disc with a heading
+    tick) at ``poses`` ``(robots, 3)``, the objects, and a caption (time, battery, who drives).
+
+    Engines without a renderer of their own (the kinematic one) are drawn this way.
+    """
+    dpi = 100
+    fig, ax = plt.subplots(figsize=(size / dpi, size / dpi), dpi=dpi)
+    fig.subplots_adjust(0, 0, 1, 1)
+    draw_scene(ax, scene, objects)
+    for (x, y, heading), robot in zip(poses, scene.robots):
+        radius = robot.model.radius  # type: ignore[union-attr]
+        ax.add_patch(Circle((x, y), radius, color="#1f77b4", alpha=0.85))
+        ax.plot([x, x + radius * np.cos(heading)], [y, y + radius * np.sin(heading)],
+                color="white", lw=1.5)
+    ax.set_aspect("equal")
+    ax.autoscale_view()
+    ax.set_axis_off()
+    if caption:
+        ax.text(0.01, 0.99, caption, transform=ax.transAxes, va="top", ha="left", fontsize=7,
+                bbox={"facecolor": "white", "alpha": 0.8, "lw": 0, "pad": 1.5})
+    fig.canvas.draw()
+    rgb = np.asarray(fig.canvas.buffer_rgba())[..., :3].copy()  # type: ignore[attr-defined]
+    plt.close(fig)
+    return rgb
+
+
 def write_gif(path: str | Path, frames: Sequence[np.ndarray], fps: float) -> Path:
     """Frames as an animated GIF (imageio), written atomically."""
     if not frames:
