@@ -1,0 +1,210 @@
+"""Compiled sensors of one batch entry, on the pybullet engine's ray layout.
+
+Rays start and end where ``worlds.sensing.RayLayout`` puts them (IR: from the body's
+centre at sensor height to the rim plus the range; one ray per light from the centre
+to the light; camera pixels from the centre; the gripper's barrier across the finger
+tips), the robot's own body is invisible to its own rays as pybullet's collision mask
+makes it, and the hit fractions go through the same response formulas as
+``robots.sensors`` (``ir_readings``, ``light_readings``) and ``RayLayout.camera_readings``
+— written out here, because compiled code cannot call numpy-level functions; the
+tests hold the two to the same numbers.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from evosub.worlds.kinematic.geometry import MISS, gap, near, ray_hit
+from evosub.worlds.kinematic.layout import (
+    BOX, OBJECT, RAPERT, RBARZ, RBULB, RCAM, RGRIP, RIREXP, RIRRANGE, RLIFT, ROPEN, RRAD,
+    RREACH, RSENSZ, RZHI, RZLO, SBRIGHT, SCOS, SHX, SHY, SINDEX, SKIND, SSIN, SX, SY, SZHI,
+    SZLO,
+)
+from evosub.worlds.kinematic.motion import ARM, raised
+
+LIT = 1.0 - 1e-6  # as worlds.sensing: a light ray reaching this fraction met nothing
+
+
+@njit(cache=True, error_model="numpy")
+def first_hit(sol: np.ndarray, rows: np.ndarray, n: int, x0: float, y0: float, z0: float,
+              x1: float, y1: float, z1: float) -> tuple[float, int]:
+    """The first hit among solids ``rows[:n]``: its fraction and row (``MISS``, -1: none)."""
+    dx, dy, dz = x1 - x0, y1 - y0, z1 - z0
+    best, row = MISS, -1
+    for c in range(n):
+        t = ray_hit(sol, rows[c], x0, y0, z0, dx, dy, dz)
+        if t < best:
+            best, row = t, rows[c]
+    return best, row
+
+
+@njit(cache=True, error_model="numpy")
+def ir_response(fraction: float, reach: float, ir_range: float, exponent: float) -> float:
+    """``robots.sensors.ir_readings`` for one sensor's nearest hit fraction."""
+    closeness = min(max((1.0 - fraction) * (reach / ir_range), 0.0), 1.0)
+    if exponent != 1.0:
+        closeness = closeness**exponent
+    return closeness
+
+
+@njit(cache=True, error_model="numpy")
+def _ir_solid(sol: np.ndarray, i: int, x: float, y: float, z: float, c: float, s: float,
+              ends: np.ndarray, k: int, fr: np.ndarray) -> None:
+    """Lower each IR ray's fraction ``fr (S, M)`` to its hit on solid ``i``, if nearer.
+
+    The IR rays are horizontal and start together, so everything that depends only on
+    the solid and the robot is worked out once here, not once per ray.
+    """
+    if not (sol[i, SZLO] <= z <= sol[i, SZHI]):
+        return
+    px, py = x - sol[i, SX], y - sol[i, SY]
+    if sol[i, SKIND] == BOX:
+        cb, sb, hx, hy = sol[i, SCOS], sol[i, SSIN], sol[i, SHX], sol[i, SHY]
+        lx, ly = cb * px + sb * py, -sb * px + cb * py
+        cr, sr = c * cb + s * sb, s * cb - c * sb  # the robot's heading in the box frame
+        for a in range(ends.shape[1]):
+            for m in range(ends.shape[2]):
+                ex, ey = ends[k, a, m, 0], ends[k, a, m, 1]
+                ldx, ldy = cr * ex - sr * ey, sr * ex + cr * ey
+                qx, qy = lx + ldx, ly + ldy
+                if (lx > hx and qx > hx) or (lx < -hx and qx < -hx):
+                    continue
+                if (ly > hy and qy > hy) or (ly < -hy and qy < -hy):
+                    continue
+                t_in, t_out = 0.0, 1.0
+                if ldx != 0.0:
+                    t1, t2 = (-hx - lx) / ldx, (hx - lx) / ldx
+                    t_in, t_out = max(t_in, min(t1, t2)), min(t_out, max(t1, t2))
+                if ldy != 0.0:
+                    t1, t2 = (-hy - ly) / ldy, (hy - ly) / ldy
+                    t_in, t_out = max(t_in, min(t1, t2)), min(t_out, max(t1, t2))
+                if t_in <= t_out and t_in < fr[a, m]:
+                    fr[a, m] = t_in
+        return
+    r = sol[i, SHX]
+    cc = px * px + py * py - r * r
+    for a in range(ends.shape[1]):
+        for m in range(ends.shape[2]):
+            ex, ey = ends[k, a, m, 0], ends[k, a, m, 1]
+            dx, dy = c * ex - s * ey, s * ex + c * ey
+            b = px * dx + py * dy
+            if cc > 0.0 and b >= 0.0:
+                continue
+            aa = dx * dx + dy * dy
+            disc = b * b - aa * cc
+            if disc < 0.0:
+                continue
+            sq = math.sqrt(disc)
+            t1, t2 = (-b - sq) / aa, (-b + sq) / aa
+            if t2 < 0.0 or t1 > 1.0:
+                continue
+            t = max(t1, 0.0)
+            if t < fr[a, m]:
+                fr[a, m] = t
+
+
+@njit(cache=True, error_model="numpy")
+def sense_robot(sol: np.ndarray, own: int, skip: int, heading: float, k: int,
+                robots: np.ndarray, ir_ends: np.ndarray, axes: np.ndarray,
+                cam_angles: np.ndarray, cam_ends: np.ndarray, cam_bounds: np.ndarray,
+                lights: np.ndarray, arm: float, rows: np.ndarray, fr: np.ndarray,
+                lit: np.ndarray, p: int, out_ir: np.ndarray, out_light: np.ndarray,
+                out_cam: np.ndarray) -> tuple[int, float]:
+    """One robot's IR, light and camera readings (noise-free), in place.
+
+    Returns the object its barrier sees (-1: none) and its clearance: the smallest gap
+    from its rim to a solid within IR reach but ``skip`` (its carried object), else the
+    IR range. ``own`` is robot ``k``'s row in ``sol`` (its own rays do not see it);
+    ``rows`` and ``fr`` are scratch; readings go to ``out_*[p, k]``. (Whole arrays and
+    indices, not slices, are passed: a slice is a new reference-counted array, and
+    their atomic counts cost more than the free-space sensing itself.)
+    """
+    x, y = sol[own, SX], sol[own, SY]
+    c, s = math.cos(heading), math.sin(heading)
+    r, z = robots[k, RRAD], robots[k, RSENSZ]
+    reach = r + robots[k, RIRRANGE]
+    for i in range(fr.shape[0]):
+        for m in range(fr.shape[1]):
+            fr[i, m] = 1.0
+    closest = robots[k, RIRRANGE]
+    for i in range(sol.shape[0]):
+        if i != own and near(sol, i, x, y, reach):
+            _ir_solid(sol, i, x, y, z, c, s, ir_ends, k, fr)
+            if i != skip and sol[i, SZLO] <= robots[k, RZHI] and sol[i, SZHI] >= robots[k, RZLO]:
+                closest = min(closest, gap(sol, i, x, y)[0] - r)
+    for i in range(ir_ends.shape[1]):
+        fmin = 1.0
+        for m in range(ir_ends.shape[2]):
+            fmin = min(fmin, fr[i, m])
+        out_ir[p, k, i] = ir_response(fmin, reach, robots[k, RIRRANGE], robots[k, RIREXP])
+    if lights.shape[0] == 0 and not robots[k, RCAM] and not robots[k, RGRIP]:
+        for i in range(out_light.shape[2]):
+            out_light[p, k, i] = 0.0
+        return -1, closest
+    n = 0  # long rays: every solid but the robot itself
+    for i in range(sol.shape[0]):
+        if i != own:
+            rows[n] = i
+            n += 1
+    for li in range(lights.shape[0]):
+        t, _ = first_hit(sol, rows, n, x, y, z, lights[li, 0], lights[li, 1], lights[li, 2])
+        lit[li] = t >= LIT
+    _light(x, y, z, c, s, r, robots[k, RAPERT], axes, k, lights, lit, p, out_light)
+    if robots[k, RCAM]:
+        _camera(sol, rows, n, x, y, z, c, s, heading, robots[k, RBULB], cam_angles[k],
+                cam_ends[k], cam_bounds[k], lights, lit, out_cam[p, k])
+    if not robots[k, RGRIP]:
+        return -1, closest
+    bx = r + robots[k, RREACH]
+    bz = robots[k, RBARZ] + raised(arm) * robots[k, RLIFT]
+    half = 0.5 * robots[k, ROPEN]
+    _, row = first_hit(sol, rows, n, x + c * bx + s * half, y + s * bx - c * half, bz,
+                       x + c * bx - s * half, y + s * bx + c * half, bz)
+    if row >= 0 and sol[row, SKIND] == OBJECT:
+        return int(sol[row, SINDEX]), closest
+    return -1, closest
+
+
+@njit(cache=True, error_model="numpy")
+def _light(x: float, y: float, z: float, c: float, s: float, r: float, threshold: float,
+           axes: np.ndarray, k: int, lights: np.ndarray, lit: np.ndarray, p: int,
+           out: np.ndarray) -> None:
+    """``robots.sensors.light_readings`` for one robot (sensors on the rim)."""
+    for i in range(axes.shape[1]):
+        ax = c * axes[k, i, 0] - s * axes[k, i, 1]
+        ay = s * axes[k, i, 0] + c * axes[k, i, 1]
+        sx, sy = x + r * ax, y + r * ay
+        total = 0.0
+        for li in range(lights.shape[0]):
+            dx, dy = lights[li, 0] - sx, lights[li, 1] - sy
+            dist2 = dx * dx + dy * dy + (lights[li, 2] - z) ** 2
+            cos_angle = (dx * ax + dy * ay) / math.sqrt(max(dist2, 1e-18))
+            falloff = lights[li, 3] / (1.0 + dist2 / lights[li, 4] ** 2)
+            if lit[li] and cos_angle >= threshold:
+                total += cos_angle * falloff
+        out[p, k, i] = min(total, 1.0)
+
+
+@njit(cache=True, error_model="numpy")
+def _camera(sol: np.ndarray, rows: np.ndarray, n: int, x: float, y: float, z: float,
+            c: float, s: float, h: float, bulb: float, angles: np.ndarray, ends: np.ndarray,
+            bounds: np.ndarray, lights: np.ndarray, lit: np.ndarray, out: np.ndarray) -> None:
+    """``RayLayout.camera_readings``: pixel brightness (bulbs read 1), sector means."""
+    for sector in range(bounds.shape[0] - 1):
+        total = 0.0
+        for px in range(bounds[sector], bounds[sector + 1]):
+            ex, ey = ends[px, 0], ends[px, 1]
+            _, row = first_hit(sol, rows, n, x, y, z, x + c * ex - s * ey, y + s * ex + c * ey, z)
+            value = 0.0 if row < 0 else sol[row, SBRIGHT]
+            for li in range(lights.shape[0]):
+                dx, dy = lights[li, 0] - x, lights[li, 1] - y
+                bearing = math.atan2(dy, dx) - h
+                bearing = (bearing + math.pi) % (2 * math.pi) - math.pi
+                half_width = math.atan2(bulb, math.hypot(dx, dy))
+                if lit[li] and abs(angles[px] - bearing) <= half_width:
+                    value = 1.0
+            total += value
+        out[sector] = total / (bounds[sector + 1] - bounds[sector])

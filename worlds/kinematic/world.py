@@ -1,0 +1,246 @@
+"""``KinematicWorld``: the World protocol on a compiled 2-D kinematic simulation.
+
+The same scene YAML, robot models, channels, shapes, units, noise and events as the
+pybullet engine (``worlds/world.py``, the reference this file follows line by line),
+but every entry of the batch advances in one compiled call per control step
+(:func:`evosub.worlds.kinematic.kernel.advance`) instead of a pybullet client per
+entry: no Python loop over entries or robots in ``step``, so a whole population ×
+trials fits in one batch. The Python side only validates commands, allocates the
+fresh output arrays (readings handed out are never changed afterwards) and, at a
+reset, draws start poses and object scatter with ``worlds.placement`` from each
+entry's own generator — the pybullet engine's draws, so an entry starts where
+pybullet's would for the same seed; the generator's state then moves into the kernel,
+which continues the very same stream for the sensor noise.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import numpy as np
+
+from evosub.robots.model import RobotModel
+from evosub.worlds.kinematic.kernel import advance
+from evosub.worlds.kinematic.layout import Layout
+from evosub.worlds.kinematic.motion import ARM, ARM_T, FINGERS, FINGERS_T, GRASPED, HELD, RELEASED
+from evosub.worlds.kinematic.rng import state_of
+from evosub.worlds.loader import load_scene
+from evosub.worlds.placement import scatter, start_poses
+from evosub.worlds.scene import SceneSpec
+from evosub.worlds.zones import ZoneTable
+
+Seed = int | np.random.SeedSequence
+
+
+class KinematicWorld:
+    """``batch`` copies of a scene; arrays are ``(batch, robots, width)`` (as ``World``)."""
+
+    def __init__(self, scene: SceneSpec, batch: int = 1) -> None:
+        if batch < 1:
+            raise ValueError(f"batch must be >= 1, got {batch}")
+        self.scene = scene
+        self.batch = batch
+        self.models: list[RobotModel] = [r.model for r in scene.robots]  # type: ignore[misc]
+        self.n_robots = len(self.models)
+        model = self.models[0]
+        if any(m.ir.count != model.ir.count for m in self.models):
+            raise ValueError("all robots of a world must have the same number of IR sensors")
+        self.model = model
+        self.zones = ZoneTable.from_specs(scene.zones)
+        self.channels: dict[str, int] = {
+            "ir": model.ir.count, "light": model.ir.count, "floor": 1, "battery": 1,
+        }
+        cameras = [r.camera for r in scene.robots]
+        sectors = {c.sectors for c in cameras if c is not None}
+        if len(sectors) > 1:
+            raise ValueError("all cameras of a world must have the same number of sectors")
+        if sectors:
+            self.channels["camera"] = sectors.pop()
+        self._gripper = np.array([r.gripper is not None for r in scene.robots])
+        if self._gripper.any():
+            self.channels.update({"barrier": 1, "gripper_state": 2})
+        self.actuators = ("wheels", "gripper") if self._gripper.any() else ("wheels",)
+        self._layout = Layout.build(scene, self.models)
+        shape = (batch, self.n_robots)
+        n_objects = len(scene.objects)
+        self._pose = np.zeros((*shape, 3))
+        self._battery = np.ones(shape)
+        self._wheels = np.zeros((*shape, 2))
+        self._on_charger = np.zeros(shape, dtype=bool)
+        self._objects = np.zeros((batch, n_objects, 3))
+        self._grip = np.zeros((*shape, 5))  # arm, fingers, their targets, z at grasp
+        self._gripi = np.full((*shape, 4), -1, dtype=np.int64)  # held, seen, grasped, released
+        self._gripi[..., GRASPED:] = 0
+        self._zone_enabled = np.tile(self.zones.enabled, (batch, 1))
+        self._rng = np.zeros((batch, 4), dtype=np.uint64)
+        self._collision = np.zeros(shape, dtype=bool)
+        self._inside = np.zeros((*shape, len(self.zones.names)), dtype=bool)
+        self._obs: dict[str, np.ndarray] = {}
+        self.steps = 0
+        self._closed = False
+
+    # -- life cycle ---------------------------------------------------------------------
+    def reset(
+        self, seeds: Sequence[Seed], mask: np.ndarray | None = None
+    ) -> dict[str, np.ndarray]:
+        """Start a new episode in every entry, or in those of ``mask`` (as ``World.reset``).
+
+        As in the pybullet engine, every entry is sensed again — the ones outside
+        ``mask`` too, drawing their next noise values — so the two engines' noise
+        streams stay in step.
+        """
+        if len(seeds) != self.batch:
+            raise ValueError(
+                f"reset needs {self.batch} seeds (one per batch entry), got {len(seeds)}"
+            )
+        todo = np.ones(self.batch, dtype=bool) if mask is None else np.asarray(mask, dtype=bool)
+        for i in np.flatnonzero(todo).tolist():
+            rng = np.random.default_rng(seeds[i])
+            self._pose[i] = start_poses(self.scene, self.models, rng)
+            for j, spec in enumerate(self.scene.objects):
+                xy = scatter(self.scene, spec.position, spec.scatter, spec.diameter / 2, rng)
+                self._objects[i, j] = (*xy, spec.height / 2)
+            self._rng[i] = state_of(rng)
+        self._grip[todo] = 0.0
+        self._gripi[todo, :, :GRASPED] = -1
+        self._gripi[todo, :, GRASPED:] = 0
+        fresh = todo[:, None]
+        self._battery = np.where(fresh, 1.0, self._battery)
+        self._wheels = np.where(fresh[..., None], 0.0, self._wheels)
+        self._zone_enabled = np.where(fresh, self.zones.enabled, self._zone_enabled)
+        if todo.all():
+            self.steps = 0
+        return self._advance(False)
+
+    def step(self, commands: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
+        """Advance every entry by one control step (the commands of ``World.step``)."""
+        unknown = set(commands) - set(self.actuators)
+        if unknown:
+            known = ", ".join(self.actuators)
+            raise KeyError(f"unknown actuator(s) {sorted(unknown)} (this world has: {known})")
+        wheels = np.asarray(commands["wheels"], dtype=float)
+        if wheels.shape != self._wheels.shape:
+            raise ValueError(f"wheels must be {self._wheels.shape}, got {wheels.shape}")
+        if not np.isfinite(wheels).all():
+            wheels = np.nan_to_num(wheels, nan=0.0, posinf=1.0, neginf=-1.0)
+        wheels = np.minimum(np.maximum(wheels, -1.0), 1.0)
+        empty = self._battery <= 0.0
+        if empty.any():
+            wheels = np.where(empty[..., None], 0.0, wheels)
+        self._wheels = np.ascontiguousarray(wheels)
+        if self._gripper.any():
+            self._target_grippers(commands.get("gripper"), empty)
+        self.steps += 1
+        return self._advance(True)
+
+    def _target_grippers(self, targets: np.ndarray | None, empty: np.ndarray) -> None:
+        """``GripperBank.command`` and the empty-battery freeze of ``World._move_grippers``."""
+        grip = self._grip[:, self._gripper]
+        if targets is not None:
+            targets = np.asarray(targets, dtype=float)
+            if targets.shape != self._wheels.shape:
+                raise ValueError(f"gripper must be {self._wheels.shape}, got {targets.shape}")
+            grip[..., ARM_T : FINGERS_T + 1] = np.clip(
+                np.nan_to_num(targets[:, self._gripper], nan=0.0), 0.0, 1.0
+            )
+        frozen = empty[:, self._gripper]
+        if frozen.any():  # an empty battery stops every motor, the gripper's too
+            grip[..., ARM_T] = np.where(frozen, grip[..., ARM], grip[..., ARM_T])
+            grip[..., FINGERS_T] = np.where(frozen, grip[..., FINGERS], grip[..., FINGERS_T])
+        self._grip[:, self._gripper] = grip
+
+    def close(self) -> None:
+        """Nothing to release (no clients); idempotent, as the protocol asks."""
+        self._closed = True
+
+    def __enter__(self) -> KinematicWorld:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    # -- queries ------------------------------------------------------------------------
+    def poses(self) -> np.ndarray:
+        """``(batch, robots, 3)``: x, y (m) and heading (radians, in (-pi, pi])."""
+        out = self._pose.copy()
+        out[..., 2] = np.arctan2(np.sin(self._pose[..., 2]), np.cos(self._pose[..., 2]))
+        return out
+
+    def observations(self) -> dict[str, np.ndarray]:
+        """The readings of the last ``reset`` or ``step`` (copies)."""
+        return {k: v.copy() for k, v in self._obs.items()}
+
+    def events(self) -> dict[str, np.ndarray]:
+        """Per-step facts a fitness needs, each ``(batch, robots)`` (see ``World.events``)."""
+        out = {
+            "collision": self._collision.copy(),
+            "zone": self.zones.first(self._inside),
+            "on_charger": self.zones.of_kind(self._inside, "charger"),
+            "on_reward": self.zones.of_kind(self._inside, "reward"),
+            "in_poison": self.zones.of_kind(self._inside, "poison"),
+            "battery_empty": self._battery <= 0.0,
+            "wheels": self._wheels.copy(),
+        }
+        if self._gripper.any():
+            out["holding"] = self._gripi[..., HELD].copy()
+            out["grasped"] = self._gripi[..., GRASPED] != 0
+            out["released"] = self._gripi[..., RELEASED] != 0
+        return out
+
+    def object_positions(self) -> np.ndarray:
+        """``(batch, objects, 3)`` positions of the movable objects."""
+        return self._objects.copy()
+
+    def set_zone_enabled(self, name: str, enabled: np.ndarray | bool) -> None:
+        """Switch a zone on or off, per batch entry (as ``World.set_zone_enabled``)."""
+        before = self.zones.floor_reading(self._inside)
+        self._zone_enabled = self._zone_enabled.copy()
+        self._zone_enabled[:, self.zones.index(name)] = enabled
+        self._inside = self.zones.inside(self._pose[..., :2], self._zone_enabled)
+        self._on_charger = np.ascontiguousarray(self.zones.of_kind(self._inside, "charger"))
+        change = (self.zones.floor_reading(self._inside) - before)[..., None]
+        if np.any(change):
+            floor = np.clip(self._obs["floor"] + change, 0.0, 1.0)
+            self._obs = {**self._obs, "floor": floor}
+
+    def set_battery(self, charge: np.ndarray | float) -> None:
+        """Set the battery charge, ``(batch, robots)`` or a scalar (tasks, tests)."""
+        self._battery = np.clip(np.broadcast_to(charge, self._battery.shape), 0.0, 1.0).astype(
+            float
+        )
+        self._obs = {**self._obs, "battery": self._battery[..., None].copy()}
+
+    # -- internals ----------------------------------------------------------------------
+    def _advance(self, move: bool) -> dict[str, np.ndarray]:
+        """Call the kernel with fresh output arrays; keep them as the new readings."""
+        b, r, lay = self.batch, self.n_robots, self._layout
+        s = self.model.ir.count
+        ir, light = np.empty((b, r, s)), np.empty((b, r, s))
+        floor = np.empty((b, r, 1))
+        camera = np.zeros((b, r, lay.n_sectors))
+        barrier, gstate = np.zeros((b, r, 1)), np.zeros((b, r, 2))
+        self._collision = np.empty((b, r), dtype=bool)
+        self._inside = np.empty((b, r, len(self.zones.names)), dtype=bool)
+        advance(
+            move, self._wheels, self._pose, self._battery, self._on_charger, self._objects,
+            self._grip, self._gripi, self._zone_enabled, self._rng,
+            lay.solids, len(lay.boxes) + len(lay.cylinders), lay.robots, lay.ir_ends,
+            lay.sensor_axes,
+            lay.cam_angles, lay.cam_ends, lay.cam_bounds, lay.lights, lay.zones,
+            self.scene.control_dt, lay.substeps, lay.step_limit, self.scene.noise,
+            ir, light, floor, camera, barrier, gstate, self._collision, self._inside,
+        )
+        self._obs = {"ir": ir, "light": light, "floor": floor,
+                     "battery": self._battery[..., None].copy()}
+        if self._gripper.any():
+            self._obs.update({"barrier": barrier, "gripper_state": gstate})
+        if "camera" in self.channels:
+            self._obs["camera"] = camera
+        return dict(self._obs)
+
+
+def load_world(name_or_path: str | Path, batch: int = 1) -> KinematicWorld:
+    """Build ``batch`` kinematic copies of a stock scene (by name) or of a scene file."""
+    scene, _, _ = load_scene(name_or_path)
+    return KinematicWorld(scene, batch)
