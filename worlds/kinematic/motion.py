@@ -112,8 +112,9 @@ def move_entry(sol: np.ndarray, n_fixed: int, n_obj: int, heading: np.ndarray, p
     for k in range(n):
         busy[k] = False
         held = gripi_all[p, k, HELD]
+        skip = o0 + held if held >= 0 else -1
         for i in range(sol.shape[0]):
-            if i != r0 + k and i != o0 + held and near(sol, i, sol[r0 + k, SX],
+            if i != r0 + k and i != skip and near(sol, i, sol[r0 + k, SX],
                                                         sol[r0 + k, SY],
                                                         robots[k, RRAD] + margin):
                 busy[k] = True
