@@ -9,6 +9,7 @@ from evosub.robots.sensors import add_noise
 from evosub.worlds.kinematic import KinematicWorld
 from evosub.worlds.kinematic.rng import next_double, noisy, state_of
 from evosub.worlds.loader import load_scene
+from evosub.worlds.placement import scatter, start_poses
 
 
 def episode(world: KinematicWorld, seeds: list[int], steps: int = 40):
@@ -62,6 +63,22 @@ def test_reset_with_a_mask_restarts_only_those_entries():
     with KinematicWorld(scene, 1) as fresh:
         fresh.reset([42])
         np.testing.assert_array_equal(fresh.poses()[0], after[1])
+
+
+@pytest.mark.parametrize("name", ["collect", "cluttered", "tmaze", "line", "discrim"])
+def test_starts_are_worlds_placement_exactly(name):
+    """The compiled placement draws what ``start_poses`` and ``scatter`` draw, bit for bit."""
+    scene, models, _ = load_scene(name)
+    seeds = list(range(20))
+    with KinematicWorld(scene, len(seeds)) as world:
+        world.reset(seeds)
+        poses, objects = world._pose.copy(), world.object_positions()
+    for i, seed in enumerate(seeds):
+        rng = np.random.default_rng(seed)
+        np.testing.assert_array_equal(poses[i], start_poses(scene, models, rng))
+        for j, spec in enumerate(scene.objects):
+            xy = scatter(scene, spec.position, spec.scatter, spec.diameter / 2, rng)
+            np.testing.assert_array_equal(objects[i, j], (*xy, spec.height / 2))
 
 
 def test_handed_out_readings_never_change():

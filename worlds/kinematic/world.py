@@ -7,10 +7,11 @@ but every entry of the batch advances in one compiled call per control step
 entry: no Python loop over entries or robots in ``step``, so a whole population ×
 trials fits in one batch. The Python side only validates commands, allocates the
 fresh output arrays (readings handed out are never changed afterwards) and, at a
-reset, draws start poses and object scatter with ``worlds.placement`` from each
-entry's own generator — the pybullet engine's draws, so an entry starts where
-pybullet's would for the same seed; the generator's state then moves into the kernel,
-which continues the very same stream for the sensor noise.
+reset, seeds each entry's generator; the start poses and object scatter of
+``worlds.placement`` are then drawn in compiled code from that generator's PCG64
+stream (``kinematic.placement``) — the pybullet engine's draws, so an entry starts
+where pybullet's would for the same seed — and the kernel continues the very same
+stream for the sensor noise.
 """
 
 from __future__ import annotations
@@ -24,9 +25,9 @@ from evosub.robots.model import RobotModel
 from evosub.worlds.kinematic.kernel import advance
 from evosub.worlds.kinematic.layout import Layout
 from evosub.worlds.kinematic.motion import ARM, ARM_T, FINGERS, FINGERS_T, GRASPED, HELD, RELEASED
+from evosub.worlds.kinematic.placement import place, placement_tables
 from evosub.worlds.kinematic.rng import state_of
 from evosub.worlds.loader import load_scene
-from evosub.worlds.placement import scatter, start_poses
 from evosub.worlds.scene import SceneSpec
 from evosub.worlds.zones import ZoneTable
 
@@ -62,6 +63,7 @@ class KinematicWorld:
             self.channels.update({"barrier": 1, "gripper_state": 2})
         self.actuators = ("wheels", "gripper") if self._gripper.any() else ("wheels",)
         self._layout = Layout.build(scene, self.models)
+        self._placement = placement_tables(scene, self.models)
         shape = (batch, self.n_robots)
         n_objects = len(scene.objects)
         self._pose = np.zeros((*shape, 3))
@@ -96,12 +98,9 @@ class KinematicWorld:
             )
         todo = np.ones(self.batch, dtype=bool) if mask is None else np.asarray(mask, dtype=bool)
         for i in np.flatnonzero(todo).tolist():
-            rng = np.random.default_rng(seeds[i])
-            self._pose[i] = start_poses(self.scene, self.models, rng)
-            for j, spec in enumerate(self.scene.objects):
-                xy = scatter(self.scene, spec.position, spec.scatter, spec.diameter / 2, rng)
-                self._objects[i, j] = (*xy, spec.height / 2)
-            self._rng[i] = state_of(rng)
+            self._rng[i] = state_of(np.random.default_rng(seeds[i]))
+        # worlds.placement's start_poses and scatter, compiled, on the same streams
+        place(todo, self._rng, self._pose, self._objects, *self._placement)
         self._grip[todo] = 0.0
         self._gripi[todo, :, :GRASPED] = -1
         self._gripi[todo, :, GRASPED:] = 0
