@@ -20,14 +20,18 @@ Tolerances, and why (measured on every shipped scene, 48 random poses each):
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
-
-from evosub.worlds.kinematic import KinematicWorld
-from evosub.worlds.loader import load_scene, stock_scenes
-from evosub.worlds.world import World
-
 from kinematic_helpers import free_poses, noiseless, place_kinematic, place_pybullet
+
+from evosub.robots.sensors import ir_readings
+from evosub.worlds.kinematic import KinematicWorld
+from evosub.worlds.kinematic.sensing import ir_response
+from evosub.worlds.loader import load_scene, stock_scenes
+from evosub.worlds.protocol import World as WorldProtocol
+from evosub.worlds.world import World
 
 SCENES = stock_scenes()
 BATCH = 48
@@ -153,3 +157,39 @@ def test_same_noise_stream_as_pybullet(name):
                 np.testing.assert_allclose(b[key], a[key], atol=1e-9, rtol=0, err_msg=key)
             cmd = {"wheels": np.zeros((3, 1, 2))}
             a, b = ref.step(cmd), kin.step(cmd)
+
+
+def test_implements_the_world_protocol():
+    with KinematicWorld(load_scene("discrim")[0], 1) as world:
+        assert isinstance(world, WorldProtocol)
+
+
+@pytest.mark.parametrize("exponent", [1.0, 2.0, 0.5])
+def test_ir_response_is_the_models(exponent):
+    """The kernel's IR response is ``robots.sensors.ir_readings`` (exact for exponent 1)."""
+    model = replace(load_scene("discrim")[0].robots[0].model, ir=replace(
+        load_scene("discrim")[0].robots[0].model.ir, exponent=exponent))
+    fractions = np.linspace(0.0, 1.0, 501)
+    reach = model.radius + model.ir.range
+    ours = [ir_response(f, reach, model.ir.range, exponent) for f in fractions]
+    theirs = ir_readings(fractions[:, None], model)
+    if exponent == 1.0:
+        np.testing.assert_array_equal(ours, theirs)
+    else:  # C pow against numpy's power: at most an ulp or two apart
+        np.testing.assert_allclose(ours, theirs, rtol=1e-15, atol=0)
+
+
+def test_switching_zones_as_pybullet_does():
+    scene, _, _ = load_scene("line")
+    with World(scene, 2) as ref, KinematicWorld(scene, 2) as kin:
+        for world in (ref, kin):
+            world.reset([1, 2])
+            for _ in range(15):
+                world.step({"wheels": np.full((2, 1, 2), 1.0)})  # toward the right end
+            world.set_zone_enabled("reward_right", np.array([True, False]))
+        for key in ("floor", "camera", "ir"):
+            np.testing.assert_allclose(
+                kin.observations()[key], ref.observations()[key], atol=1e-9, err_msg=key
+            )
+        for key in ("zone", "on_reward"):
+            np.testing.assert_array_equal(kin.events()[key], ref.events()[key])

@@ -4,10 +4,35 @@
 ``World`` — the same scenes, robot models, channels, noise and events — and advances
 its whole batch in one compiled call per control step, for bulk evolution; pybullet
 stays the physics reference that elites are re-checked in.
+
+The compiled functions are cached on disk (``cache=True``: a run does not recompile).
+Numba keys each cache entry on its own file only, so an edit to ``geometry.py`` would
+leave ``kernel.py``'s cached code, which has ``geometry``'s functions compiled into it,
+stale; :func:`_drop_stale_cache` therefore discards every cache entry of this package
+older than its newest source file before anything compiled is imported.
 """
 
 from __future__ import annotations
 
-from evosub.worlds.kinematic.world import KinematicWorld, load_world
+from pathlib import Path
+
+
+def _drop_stale_cache() -> None:
+    here = Path(__file__).parent
+    cache = here / "__pycache__"
+    if not cache.is_dir():
+        return
+    newest = max(p.stat().st_mtime for p in here.glob("*.py"))
+    for entry in [*cache.glob("*.nbi"), *cache.glob("*.nbc")]:
+        try:
+            if entry.stat().st_mtime < newest:
+                entry.unlink()
+        except OSError:  # another process got there first, or a read-only install
+            pass
+
+
+_drop_stale_cache()
+
+from evosub.worlds.kinematic.world import KinematicWorld, load_world  # noqa: E402
 
 __all__ = ["KinematicWorld", "load_world"]

@@ -17,11 +17,39 @@ import numpy as np
 from numba import njit
 
 from evosub.worlds.kinematic.layout import (
-    RARMT, RCAM, RCHARGE, RDRAIN, RFINT, RGRIP, RRAD, RSLOPE, RSPEED, RSTILL, RZHI, RZLO, SX, SY, SZHI,
-    SZLO, ZCHARGER, ZCIRCLE, ZEX, ZEY, ZFLOOR, ZX, ZY,
+    RARMT,
+    RCAM,
+    RCHARGE,
+    RDRAIN,
+    RFINT,
+    RGRIP,
+    RSLOPE,
+    RSPEED,
+    RSTILL,
+    SX,
+    SY,
+    SZHI,
+    SZLO,
+    ZCHARGER,
+    ZCIRCLE,
+    ZEX,
+    ZEY,
+    ZFLOOR,
+    ZX,
+    ZY,
 )
 from evosub.worlds.kinematic.motion import (
-    ARM, ARM_DOWN, ARM_T, FINGERS, FINGERS_T, GRASPED, HELD, HOLD_Z, RELEASED, SEEN, drop,
+    ARM,
+    ARM_DOWN,
+    ARM_T,
+    FINGERS,
+    FINGERS_T,
+    GRASPED,
+    HELD,
+    HOLD_Z,
+    RELEASED,
+    SEEN,
+    drop,
     move_entry,
 )
 from evosub.worlds.kinematic.rng import noisy

@@ -34,7 +34,19 @@ from numba import njit
 
 from evosub.worlds.kinematic.geometry import gap, near, overlaps_z
 from evosub.worlds.kinematic.layout import (
-    RAXIS, RLIFT, RLINE, RRAD, RREACH, RSPEED, RZHI, RZLO, SHX, SX, SY, SZHI, SZLO,
+    RAXIS,
+    RLIFT,
+    RLINE,
+    RRAD,
+    RREACH,
+    RSPEED,
+    RZHI,
+    RZLO,
+    SHX,
+    SX,
+    SY,
+    SZHI,
+    SZLO,
 )
 
 PASSES = 4  # resolution passes per substep (most substeps need none: nothing touches)

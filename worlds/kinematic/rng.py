@@ -41,7 +41,7 @@ def state_of(rng: np.random.Generator) -> np.ndarray:
 
 def store_state(rng: np.random.Generator, words: np.ndarray) -> None:
     """Write four ``uint64`` back into ``rng`` (so it continues where the kernel stopped)."""
-    st = rng.bit_generator.state
+    st = dict(rng.bit_generator.state)
     hi, lo, ihi, ilo = (int(w) for w in words)
     st["state"] = {"state": (hi << 64) | lo, "inc": (ihi << 64) | ilo}
     rng.bit_generator.state = st

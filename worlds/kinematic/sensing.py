@@ -19,11 +19,35 @@ from numba import njit
 
 from evosub.worlds.kinematic.geometry import MISS, gap, near, ray_hit
 from evosub.worlds.kinematic.layout import (
-    BOX, OBJECT, RAPERT, RBARZ, RBULB, RCAM, RGRIP, RIREXP, RIRRANGE, RLIFT, ROPEN, RRAD,
-    RREACH, RSENSZ, RZHI, RZLO, SBRIGHT, SCOS, SHX, SHY, SINDEX, SKIND, SSIN, SX, SY, SZHI,
+    BOX,
+    OBJECT,
+    RAPERT,
+    RBARZ,
+    RBULB,
+    RCAM,
+    RGRIP,
+    RIREXP,
+    RIRRANGE,
+    RLIFT,
+    ROPEN,
+    RRAD,
+    RREACH,
+    RSENSZ,
+    RZHI,
+    RZLO,
+    SBRIGHT,
+    SCOS,
+    SHX,
+    SHY,
+    SINDEX,
+    SKIND,
+    SSIN,
+    SX,
+    SY,
+    SZHI,
     SZLO,
 )
-from evosub.worlds.kinematic.motion import ARM, raised
+from evosub.worlds.kinematic.motion import raised
 
 LIT = 1.0 - 1e-6  # as worlds.sensing: a light ray reaching this fraction met nothing
 
