@@ -13,6 +13,8 @@ changing ``geometry``, ``motion`` or ``sensing``, delete ``worlds/kinematic/__py
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numba import njit
 
@@ -111,7 +113,7 @@ def _zones(x: float, y: float, p: int, k: int, enabled: np.ndarray, zones: np.nd
 def advance(
     move: bool, wheels: np.ndarray, pose: np.ndarray, battery: np.ndarray,
     on_charger: np.ndarray, objs: np.ndarray, grip: np.ndarray, gripi: np.ndarray,
-    zone_on: np.ndarray, rng: np.ndarray, solids: np.ndarray, n_fixed: int,
+    zone_on: np.ndarray, rng: np.ndarray, cache: np.ndarray, solids: np.ndarray, n_fixed: int,
     robots: np.ndarray, ir_ends: np.ndarray, sensor_axes: np.ndarray, cam_angles: np.ndarray,
     cam_ends: np.ndarray, cam_bounds: np.ndarray, lights: np.ndarray, zones: np.ndarray,
     control_dt: float, substeps: int, limit: float, noise: float,
@@ -119,6 +121,10 @@ def advance(
     barrier: np.ndarray, gstate: np.ndarray, collision: np.ndarray, inside: np.ndarray,
 ) -> None:
     """One control step of every entry (``move``), or only the sensing (a reset).
+
+    ``wheels`` (a copy of the commands) is made into the commands applied, in place.
+    ``cache[p, k]`` carries from one call to the next the cosine and sine of each
+    robot's heading and whether anything is near it (the motion's broad phase).
 
     ``solids`` is the layout's table; the kernel works on a copy whose movable rows
     (objects, then robots) it loads from and stores back to ``objs`` and ``pose``.
@@ -129,8 +135,8 @@ def advance(
     rows = np.empty(sol.shape[0], np.int64)
     fr = np.empty(ir_ends.shape[1:3])
     lit = np.empty(lights.shape[0], np.bool_)
-    scratch = np.empty((n_robots + 1, 5))
-    scratch[n_robots, 0] = robots[:, RSPEED].max()
+    scratch = np.empty((n_robots, 5))
+    margin = 2.0 * control_dt * robots[:, RSPEED].max() + 1e-3
     heading = np.empty(n_robots)
     busy = np.empty(n_robots, np.bool_)
     has_gripper = robots[:, RGRIP].any()
@@ -144,10 +150,15 @@ def advance(
             sol[r0 + k, SX], sol[r0 + k, SY] = pose[p, k, 0], pose[p, k, 1]
             heading[k] = pose[p, k, 2]
         if move:
+            for k in range(n_robots):  # World.step: NaN -> 0, clip, an empty battery stops
+                for w in range(2):
+                    v = wheels[p, k, w]
+                    v = 0.0 if v != v else min(max(v, -1.0), 1.0)
+                    wheels[p, k, w] = 0.0 if battery[p, k] <= 0.0 else v
             if has_gripper:
                 _gripper(sol, n_fixed, n_obj, grip[p], gripi[p], robots, control_dt)
             move_entry(sol, n_fixed, n_obj, heading, p, wheels, grip, gripi, robots, scratch,
-                       busy, control_dt, substeps, limit)
+                       busy, cache, control_dt, substeps, limit)
             for k in range(n_robots):
                 activity = 0.5 * (abs(wheels[p, k, 0]) + abs(wheels[p, k, 1]))
                 if on_charger[p, k] and activity <= robots[k, RSTILL]:
@@ -168,11 +179,14 @@ def advance(
             held = gripi[p, k, HELD]
             # the carried object is no contact: pybullet disables that pair
             skip = n_fixed + held if held >= 0 else -1
-            seen, gap = sense_robot(
-                sol, r0 + k, skip, heading[k], k, robots, ir_ends, sensor_axes, cam_angles,
-                cam_ends, cam_bounds, lights, grip[p, k, ARM], rows, fr, lit, p, ir, light,
-                camera,
+            c, s = math.cos(heading[k]), math.sin(heading[k])
+            seen, gap, near_any = sense_robot(
+                sol, r0 + k, skip, heading[k], c, s, margin, k, robots, ir_ends, sensor_axes,
+                cam_angles, cam_ends, cam_bounds, lights, grip[p, k, ARM], rows, fr, lit, p,
+                ir, light, camera,
             )
+            cache[p, k, 0], cache[p, k, 1] = c, s
+            cache[p, k, 2] = 1.0 if near_any else 0.0
             if robots[k, RGRIP]:
                 gripi[p, k, SEEN] = seen
                 barrier[p, k, 0] = 1.0 if (seen >= 0 or held >= 0) else 0.0

@@ -109,33 +109,26 @@ def settle_object(sol: np.ndarray, n_fixed: int, o0: int, n_obj: int, row: int) 
 @njit(cache=True, error_model="numpy")
 def move_entry(sol: np.ndarray, n_fixed: int, n_obj: int, heading: np.ndarray, p: int,
                wheels: np.ndarray, grip_all: np.ndarray, gripi_all: np.ndarray,
-               robots: np.ndarray, scratch: np.ndarray, busy: np.ndarray, control_dt: float,
-               substeps: int, limit: float) -> None:
+               robots: np.ndarray, scratch: np.ndarray, busy: np.ndarray, cache: np.ndarray,
+               control_dt: float, substeps: int, limit: float) -> None:
     """Advance entry ``p``'s robots (rows after the objects) by one control step.
 
-    ``scratch`` is ``(robots + 1, 5)``; its last row holds the fastest robot's speed.
+    ``scratch`` is ``(robots, 5)``; ``cache[p, k]`` holds robot ``k``'s cos and sin of
+    its heading and whether anything is near (see ``kernel.advance``).
     """
     n = heading.shape[0]
     o0, r0 = n_fixed, n_fixed + n_obj
     dt = control_dt / substeps
-    # Broad phase: a robot with nothing within twice the longest travel of a step (its
-    # own and another robot's) cannot touch anything this step and skips the contacts.
-    margin = 2.0 * control_dt * scratch[n, 0] + 1e-3
+    # Broad phase (worked out by the last sensing, from these very positions): a robot
+    # with nothing within twice the longest travel of a step — its own and another
+    # robot's — cannot touch anything this step and skips the contacts. The heading's
+    # cosine and sine are the sensing's too.
     for k in range(n):
-        busy[k] = False
-        held = gripi_all[p, k, HELD]
-        skip = o0 + held if held >= 0 else -1
-        for i in range(sol.shape[0]):
-            if i != r0 + k and i != skip and near(sol, i, sol[r0 + k, SX],
-                                                        sol[r0 + k, SY],
-                                                        robots[k, RRAD] + margin):
-                busy[k] = True
-                break
-    for k in range(n):
+        busy[k] = cache[p, k, 2] != 0.0
         s0, s1 = wheels[p, k, 0] * robots[k, RSPEED], wheels[p, k, 1] * robots[k, RSPEED]
         forward = 0.5 * (s0 + s1)
-        scratch[k, 0] = forward * math.cos(heading[k])
-        scratch[k, 1] = forward * math.sin(heading[k])
+        scratch[k, 0] = forward * cache[p, k, 0]
+        scratch[k, 1] = forward * cache[p, k, 1]
         scratch[k, 2] = 0.0 if robots[k, RLINE] else (s1 - s0) / robots[k, RAXIS]
     if not busy.any():  # free space: one straight move, as the substeps would add up to
         for k in range(n):

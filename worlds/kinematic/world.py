@@ -59,9 +59,10 @@ class KinematicWorld:
         if sectors:
             self.channels["camera"] = sectors.pop()
         self._gripper = np.array([r.gripper is not None for r in scene.robots])
-        if self._gripper.any():
+        self._has_gripper = bool(self._gripper.any())
+        if self._has_gripper:
             self.channels.update({"barrier": 1, "gripper_state": 2})
-        self.actuators = ("wheels", "gripper") if self._gripper.any() else ("wheels",)
+        self.actuators = ("wheels", "gripper") if self._has_gripper else ("wheels",)
         self._layout = Layout.build(scene, self.models)
         self._placement = placement_tables(scene, self.models)
         shape = (batch, self.n_robots)
@@ -76,6 +77,7 @@ class KinematicWorld:
         self._gripi[..., GRASPED:] = 0
         self._zone_enabled = np.tile(self.zones.enabled, (batch, 1))
         self._rng = np.zeros((batch, 4), dtype=np.uint64)
+        self._cache = np.ones((*shape, 3))  # cos, sin of each heading; anything near
         self._collision = np.zeros(shape, dtype=bool)
         self._inside = np.zeros((*shape, len(self.zones.names)), dtype=bool)
         self._obs: dict[str, np.ndarray] = {}
@@ -121,15 +123,11 @@ class KinematicWorld:
         wheels = np.asarray(commands["wheels"], dtype=float)
         if wheels.shape != self._wheels.shape:
             raise ValueError(f"wheels must be {self._wheels.shape}, got {wheels.shape}")
-        if not np.isfinite(wheels).all():
-            wheels = np.nan_to_num(wheels, nan=0.0, posinf=1.0, neginf=-1.0)
-        wheels = np.minimum(np.maximum(wheels, -1.0), 1.0)
-        empty = self._battery <= 0.0
-        if empty.any():
-            wheels = np.where(empty[..., None], 0.0, wheels)
-        self._wheels = np.ascontiguousarray(wheels)
-        if self._gripper.any():
-            self._target_grippers(commands.get("gripper"), empty)
+        # a fresh copy: the kernel makes it the commands applied (NaN 0, clipped, an
+        # empty battery's zeroed), as World.step does in numpy
+        self._wheels = np.array(wheels, dtype=float, order="C")
+        if self._has_gripper:
+            self._target_grippers(commands.get("gripper"), self._battery <= 0.0)
         self.steps += 1
         return self._advance(True)
 
@@ -181,7 +179,7 @@ class KinematicWorld:
             "battery_empty": self._battery <= 0.0,
             "wheels": self._wheels.copy(),
         }
-        if self._gripper.any():
+        if self._has_gripper:
             out["holding"] = self._gripi[..., HELD].copy()
             out["grasped"] = self._gripi[..., GRASPED] != 0
             out["released"] = self._gripi[..., RELEASED] != 0
@@ -223,7 +221,7 @@ class KinematicWorld:
         self._inside = np.empty((b, r, len(self.zones.names)), dtype=bool)
         advance(
             move, self._wheels, self._pose, self._battery, self._on_charger, self._objects,
-            self._grip, self._gripi, self._zone_enabled, self._rng,
+            self._grip, self._gripi, self._zone_enabled, self._rng, self._cache,
             lay.solids, len(lay.boxes) + len(lay.cylinders), lay.robots, lay.ir_ends,
             lay.sensor_axes,
             lay.cam_angles, lay.cam_ends, lay.cam_bounds, lay.lights, lay.zones,
@@ -232,7 +230,7 @@ class KinematicWorld:
         )
         self._obs = {"ir": ir, "light": light, "floor": floor,
                      "battery": self._battery[..., None].copy()}
-        if self._gripper.any():
+        if self._has_gripper:
             self._obs.update({"barrier": barrier, "gripper_state": gstate})
         if "camera" in self.channels:
             self._obs["camera"] = camera
