@@ -143,8 +143,10 @@ def sense_robot(sol: np.ndarray, own: int, skip: int, heading: float, c: float, 
     Returns the object its barrier sees (-1: none); its clearance: the smallest gap
     from its rim to a solid within IR reach but ``skip`` (its carried object), else the
     IR range; and whether a solid but ``skip`` lies within ``margin`` of its rim (the
-    next step's broad phase; always true if ``margin`` exceeds the IR range). ``own`` is robot ``k``'s row in ``sol`` (its own rays do not see it);
-    ``rows`` and ``fr`` are scratch; readings go to ``out_*[p, k]``. (Whole arrays and
+    next step's broad phase; always true if ``margin`` exceeds the IR range). ``own`` is
+    robot ``k``'s row in ``sol`` (its own rays do not see it); ``c, s`` the cosine and
+    sine of its heading; ``rows`` and ``fr`` are scratch; readings go to
+    ``out_*[p, k]``. (Whole arrays and
     indices, not slices, are passed: a slice is a new reference-counted array, and
     their atomic counts cost more than the free-space sensing itself.)
     """
