@@ -7,8 +7,9 @@ Every row runs whole episodes (reset, then steps) of a scene with a batched nump
 the loop, as evolution would: the figures include the controller, the resets and the
 Python glue. Rates are given per CPU-second of this process (``time.process_time``,
 what the design's table compares on a shared machine) and per wall-second. pybullet
-runs at batch 1 and 32 only (one ~28 MB client per entry). The last part runs 10,240
-``discrim`` episodes at batch 1,024 and reports the resident memory before and after.
+runs at batch 1 and 32 only (one ~28 MB client per entry). First, 10,240 ``discrim``
+episodes at batch 1,024 give the throughput of whole episodes and the resident memory
+before and after.
 """
 
 from __future__ import annotations
@@ -56,14 +57,19 @@ def run(make: Callable[[int], object], name: str, batch: int, steps: int) -> tup
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--quick", action="store_true", help="fewer steps (a smoke run)")
+    parser.add_argument("--repeat", type=int, default=3, help="runs per row (median, range)")
     args = parser.parse_args()
     scale = 0.2 if args.quick else 1.0
-    print(f"{'scene':<10} {'engine':<10} {'batch':>6} {'steps/s (CPU)':>15} {'steps/s (wall)':>15}")
+    memory(2 if args.quick else 10)  # first, so no pybullet client is in the figures
+    print(f"machine now: the numpy controller alone, batch 1,024: {controller_rate():,.0f} "
+          "steps/s (CPU) — on this shared machine every figure moves with the others' load")
+    print(f"{'scene':<10} {'engine':<10} {'batch':>6} {'steps/s (CPU), median':>22} "
+          f"{'range of ' + str(args.repeat):>22} {'wall, median':>13}")
     for name in ("recharge", "cluttered", "discrim", "tmaze"):
         scene, _, _ = load_scene(name)
         engines: list[tuple[str, Callable[[int], object], tuple[int, ...]]] = [
-            ("kinematic", lambda b: KinematicWorld(scene, b), (1, 32, 1024)),
-            ("pybullet", lambda b: World(scene, b), (1, 32)),
+            ("kinematic", lambda b, s=scene: KinematicWorld(s, b), (1, 32, 1024)),
+            ("pybullet", lambda b, s=scene: World(s, b), (1, 32)),
         ]
         if name == "tmaze":  # the noise row: 5 % sensor noise drawn in the kernel
             engines = engines[:1]
@@ -73,9 +79,20 @@ def main() -> None:
                 steps = max(50, int(scale * budget / batch))
                 if engine == "kinematic" and batch == 1024:
                     steps = max(steps, int(scale * 2 * EPISODE[name]))
-                cpu, wall = run(make, name, batch, steps)
-                print(f"{name:<10} {engine:<10} {batch:>6} {cpu:>15,.0f} {wall:>15,.0f}")
-    memory(2 if args.quick else 10)
+                rates = np.array([run(make, name, batch, steps) for _ in range(args.repeat)])
+                cpu, wall = np.median(rates, axis=0)
+                span = f"{rates[:, 0].min():,.0f}–{rates[:, 0].max():,.0f}"
+                print(f"{name:<10} {engine:<10} {batch:>6} {cpu:>22,.0f} {span:>22} {wall:>13,.0f}")
+
+
+def controller_rate() -> float:
+    """The batched 8→2 tanh controller alone: a yardstick of the machine's speed right now."""
+    rng = np.random.default_rng(2)
+    x, weights = rng.uniform(0, 1, (1024, 8)), rng.normal(0, 1, (1024, 8, 2))
+    cpu = time.process_time()
+    for _ in range(2000):
+        np.tanh(np.einsum("pi,pio->po", x, weights))
+    return 2000 * 1024 / (time.process_time() - cpu)
 
 
 def memory(rounds: int) -> None:
@@ -98,10 +115,10 @@ def memory(rounds: int) -> None:
     cpu, wall = time.process_time() - cpu, time.perf_counter() - wall
     steps = rounds * batch * length
     print(
-        f"\ndiscrim, {rounds * batch:,} episodes of {length} steps at batch {batch}: "
+        f"discrim, {rounds * batch:,} episodes of {length} steps at batch {batch}: "
         f"{steps / cpu:,.0f} robot-steps/s (CPU), {steps / wall:,.0f} (wall); "
         f"RSS {start:.1f} MB before, {after_first:.1f} MB after the first {batch} episodes, "
-        f"{rss_mb():.1f} MB after all"
+        f"{rss_mb():.1f} MB after all\n"
     )
 
 

@@ -180,10 +180,10 @@ def advance(
             # the carried object is no contact: pybullet disables that pair
             skip = n_fixed + held if held >= 0 else -1
             c, s = math.cos(heading[k]), math.sin(heading[k])
-            seen, gap, near_any = sense_robot(
+            seen, touching, near_any = sense_robot(
                 sol, r0 + k, skip, heading[k], c, s, margin, k, robots, ir_ends, sensor_axes,
                 cam_angles, cam_ends, cam_bounds, lights, grip[p, k, ARM], rows, fr, lit, p,
-                ir, light, camera,
+                ir, light, camera, CONTACT,
             )
             cache[p, k, 0], cache[p, k, 1] = c, s
             cache[p, k, 2] = 1.0 if near_any else 0.0
@@ -191,7 +191,7 @@ def advance(
                 gripi[p, k, SEEN] = seen
                 barrier[p, k, 0] = 1.0 if (seen >= 0 or held >= 0) else 0.0
                 gstate[p, k, 0], gstate[p, k, 1] = grip[p, k, ARM], grip[p, k, FINGERS]
-            collision[p, k] = gap <= CONTACT
+            collision[p, k] = touching
         if noise > 0.0:
             _noise(p, noise, rng[p], ir, light, floor, camera, robots)
 

@@ -106,7 +106,7 @@ def settle_object(sol: np.ndarray, n_fixed: int, o0: int, n_obj: int, row: int) 
     sol[row, SX], sol[row, SY] = x, y
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def move_entry(sol: np.ndarray, n_fixed: int, n_obj: int, heading: np.ndarray, p: int,
                wheels: np.ndarray, grip_all: np.ndarray, gripi_all: np.ndarray,
                robots: np.ndarray, scratch: np.ndarray, busy: np.ndarray, cache: np.ndarray,

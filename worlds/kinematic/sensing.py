@@ -17,7 +17,7 @@ import math
 import numpy as np
 from numba import njit
 
-from evosub.worlds.kinematic.geometry import MISS, gap, near, ray_hit
+from evosub.worlds.kinematic.geometry import MISS, near, ray_hit
 from evosub.worlds.kinematic.layout import (
     BOX,
     OBJECT,
@@ -130,20 +130,20 @@ def _ir_solid(sol: np.ndarray, i: int, x: float, y: float, z: float, c: float, s
                 fr[a, m] = t
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def sense_robot(sol: np.ndarray, own: int, skip: int, heading: float, c: float, s: float,
                 margin: float, k: int,
                 robots: np.ndarray, ir_ends: np.ndarray, axes: np.ndarray,
                 cam_angles: np.ndarray, cam_ends: np.ndarray, cam_bounds: np.ndarray,
                 lights: np.ndarray, arm: float, rows: np.ndarray, fr: np.ndarray,
                 lit: np.ndarray, p: int, out_ir: np.ndarray, out_light: np.ndarray,
-                out_cam: np.ndarray) -> tuple[int, float, bool]:
+                out_cam: np.ndarray, contact: float) -> tuple[int, bool, bool]:
     """One robot's IR, light and camera readings (noise-free), in place.
 
-    Returns the object its barrier sees (-1: none); its clearance: the smallest gap
-    from its rim to a solid within IR reach but ``skip`` (its carried object), else the
-    IR range; and whether a solid but ``skip`` lies within ``margin`` of its rim (the
-    next step's broad phase; always true if ``margin`` exceeds the IR range). ``own`` is
+    Returns the object its barrier sees (-1: none); whether its rim is within
+    ``contact`` of a solid but ``skip`` (its carried object); and whether a solid but
+    ``skip`` lies within ``margin`` of its rim (the next step's broad phase; always
+    true if ``margin`` exceeds the IR range). ``own`` is
     robot ``k``'s row in ``sol`` (its own rays do not see it); ``c, s`` the cosine and
     sine of its heading; ``rows`` and ``fr`` are scratch; readings go to
     ``out_*[p, k]``. (Whole arrays and
@@ -156,7 +156,7 @@ def sense_robot(sol: np.ndarray, own: int, skip: int, heading: float, c: float, 
     for i in range(fr.shape[0]):
         for m in range(fr.shape[1]):
             fr[i, m] = 1.0
-    closest = robots[k, RIRRANGE]
+    touching = False
     busy = margin > robots[k, RIRRANGE]
     for i in range(sol.shape[0]):
         if i != own and near(sol, i, x, y, reach):
@@ -164,7 +164,7 @@ def sense_robot(sol: np.ndarray, own: int, skip: int, heading: float, c: float, 
             if i != skip:
                 busy = busy or near(sol, i, x, y, r + margin)
                 if sol[i, SZLO] <= robots[k, RZHI] and sol[i, SZHI] >= robots[k, RZLO]:
-                    closest = min(closest, gap(sol, i, x, y)[0] - r)
+                    touching = touching or near(sol, i, x, y, r + contact)
     for i in range(ir_ends.shape[1]):
         fmin = 1.0
         for m in range(ir_ends.shape[2]):
@@ -173,7 +173,7 @@ def sense_robot(sol: np.ndarray, own: int, skip: int, heading: float, c: float, 
     if lights.shape[0] == 0 and not robots[k, RCAM] and not robots[k, RGRIP]:
         for i in range(out_light.shape[2]):
             out_light[p, k, i] = 0.0
-        return -1, closest, busy
+        return -1, touching, busy
     n = 0  # long rays: every solid but the robot itself
     for i in range(sol.shape[0]):
         if i != own:
@@ -187,15 +187,15 @@ def sense_robot(sol: np.ndarray, own: int, skip: int, heading: float, c: float, 
         _camera(sol, rows, n, x, y, z, c, s, heading, robots[k, RBULB], cam_angles[k],
                 cam_ends[k], cam_bounds[k], lights, lit, out_cam[p, k])
     if not robots[k, RGRIP]:
-        return -1, closest, busy
+        return -1, touching, busy
     bx = r + robots[k, RREACH]
     bz = robots[k, RBARZ] + raised(arm) * robots[k, RLIFT]
     half = 0.5 * robots[k, ROPEN]
     _, row = first_hit(sol, rows, n, x + c * bx + s * half, y + s * bx - c * half, bz,
                        x + c * bx - s * half, y + s * bx + c * half, bz)
     if row >= 0 and sol[row, SKIND] == OBJECT:
-        return int(sol[row, SINDEX]), closest, busy
-    return -1, closest, busy
+        return int(sol[row, SINDEX]), touching, busy
+    return -1, touching, busy
 
 
 @njit(cache=True, error_model="numpy")
