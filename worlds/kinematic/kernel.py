@@ -133,7 +133,7 @@ def advance(
     sol = solids.copy()
     r0 = n_fixed + n_obj
     rows = np.empty(sol.shape[0], np.int64)
-    fr = np.empty(ir_ends.shape[1:3])
+    fr = np.empty(ir_ends.shape[2])
     lit = np.empty(lights.shape[0], np.bool_)
     scratch = np.empty((n_robots, 5))
     margin = 2.0 * control_dt * robots[:, RSPEED].max() + 1e-3

@@ -59,7 +59,7 @@ class Layout:
     solids: np.ndarray  # (NB + NC + K + R, 11): the fixed rows filled, movable ones templated
     objects: np.ndarray
     robots: np.ndarray
-    ir_ends: np.ndarray  # (R, S, M, 2) ray ends in the robot frame (rim plus range)
+    ir_ends: np.ndarray  # (R, 2, S * M) ray ends in the robot frame (x row, y row)
     sensor_axes: np.ndarray  # (R, S, 2) cos, sin of each sensor's axis
     cam_angles: np.ndarray  # (R, Npix) pixel directions (padded)
     cam_ends: np.ndarray  # (R, Npix, 2) pixel ray ends in the robot frame
@@ -179,7 +179,7 @@ def _robot_table(scene: SceneSpec, models: list[RobotModel]) -> np.ndarray:
 
 
 def _ir_ends(models: list[RobotModel]) -> np.ndarray:
-    """``(R, S, M, 2)`` as ``RayLayout``; a model with fewer rays repeats its last one.
+    """``(R, 2, S * M)`` as ``RayLayout``; a model with fewer rays repeats its last one.
 
     (A repeated ray leaves each sensor's minimum fraction, hence its reading, unchanged.)
     """
@@ -188,9 +188,9 @@ def _ir_ends(models: list[RobotModel]) -> np.ndarray:
     out = []
     for m, a in zip(models, angles):
         reach = m.radius + m.ir.range
-        a = np.pad(a, ((0, 0), (0, width - a.shape[1])), mode="edge")
-        out.append(np.stack([reach * np.cos(a), reach * np.sin(a)], -1))
-    return np.stack(out)
+        a = np.pad(a, ((0, 0), (0, width - a.shape[1])), mode="edge").ravel()
+        out.append(np.stack([reach * np.cos(a), reach * np.sin(a)]))
+    return np.ascontiguousarray(np.stack(out))
 
 
 def _camera_tables(scene: SceneSpec, models: list[RobotModel]) -> dict:

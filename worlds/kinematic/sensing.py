@@ -77,57 +77,42 @@ def ir_response(fraction: float, reach: float, ir_range: float, exponent: float)
 @njit(cache=True, error_model="numpy")
 def _ir_solid(sol: np.ndarray, i: int, x: float, y: float, z: float, c: float, s: float,
               ends: np.ndarray, k: int, fr: np.ndarray) -> None:
-    """Lower each IR ray's fraction ``fr (S, M)`` to its hit on solid ``i``, if nearer.
+    """Lower each IR ray's fraction ``fr (S * M,)`` to its hit on solid ``i``, if nearer.
 
     The IR rays are horizontal and start together, so everything that depends only on
-    the solid and the robot is worked out once here, not once per ray.
+    the solid and the robot is worked out once here, and the loop over the rays
+    (``ends[k]``: their end points, x row then y row) has no branch, so that it runs on
+    the CPU's vector units (a ray parallel to a slab divides by zero: ±inf, as wanted).
     """
     if not (sol[i, SZLO] <= z <= sol[i, SZHI]):
         return
     px, py = x - sol[i, SX], y - sol[i, SY]
+    n = ends.shape[2]
     if sol[i, SKIND] == BOX:
         cb, sb, hx, hy = sol[i, SCOS], sol[i, SSIN], sol[i, SHX], sol[i, SHY]
         lx, ly = cb * px + sb * py, -sb * px + cb * py
         cr, sr = c * cb + s * sb, s * cb - c * sb  # the robot's heading in the box frame
-        for a in range(ends.shape[1]):
-            for m in range(ends.shape[2]):
-                ex, ey = ends[k, a, m, 0], ends[k, a, m, 1]
-                ldx, ldy = cr * ex - sr * ey, sr * ex + cr * ey
-                qx, qy = lx + ldx, ly + ldy
-                if (lx > hx and qx > hx) or (lx < -hx and qx < -hx):
-                    continue
-                if (ly > hy and qy > hy) or (ly < -hy and qy < -hy):
-                    continue
-                t_in, t_out = 0.0, 1.0
-                if ldx != 0.0:
-                    t1, t2 = (-hx - lx) / ldx, (hx - lx) / ldx
-                    t_in, t_out = max(t_in, min(t1, t2)), min(t_out, max(t1, t2))
-                if ldy != 0.0:
-                    t1, t2 = (-hy - ly) / ldy, (hy - ly) / ldy
-                    t_in, t_out = max(t_in, min(t1, t2)), min(t_out, max(t1, t2))
-                if t_in <= t_out and t_in < fr[a, m]:
-                    fr[a, m] = t_in
+        for j in range(n):
+            ex, ey = ends[k, 0, j], ends[k, 1, j]
+            ix = 1.0 / (cr * ex - sr * ey)
+            iy = 1.0 / (sr * ex + cr * ey)
+            t1, t2 = (-hx - lx) * ix, (hx - lx) * ix
+            t3, t4 = (-hy - ly) * iy, (hy - ly) * iy
+            t_in = max(max(min(t1, t2), min(t3, t4)), 0.0)
+            t_out = min(min(max(t1, t2), max(t3, t4)), 1.0)
+            fr[j] = min(fr[j], t_in if t_in <= t_out else 1.0)
         return
-    r = sol[i, SHX]
-    cc = px * px + py * py - r * r
-    for a in range(ends.shape[1]):
-        for m in range(ends.shape[2]):
-            ex, ey = ends[k, a, m, 0], ends[k, a, m, 1]
-            dx, dy = c * ex - s * ey, s * ex + c * ey
-            b = px * dx + py * dy
-            if cc > 0.0 and b >= 0.0:
-                continue
-            aa = dx * dx + dy * dy
-            disc = b * b - aa * cc
-            if disc < 0.0:
-                continue
-            sq = math.sqrt(disc)
-            t1, t2 = (-b - sq) / aa, (-b + sq) / aa
-            if t2 < 0.0 or t1 > 1.0:
-                continue
-            t = max(t1, 0.0)
-            if t < fr[a, m]:
-                fr[a, m] = t
+    cc = px * px + py * py - sol[i, SHX] * sol[i, SHX]
+    for j in range(n):
+        ex, ey = ends[k, 0, j], ends[k, 1, j]
+        dx, dy = c * ex - s * ey, s * ex + c * ey
+        b = px * dx + py * dy
+        aa = dx * dx + dy * dy
+        disc = b * b - aa * cc
+        sq = math.sqrt(max(disc, 0.0))
+        t1, t2 = (-b - sq) / aa, (-b + sq) / aa
+        hit = (disc >= 0.0) & (t2 >= 0.0) & (t1 <= 1.0) & ((cc <= 0.0) | (b < 0.0))
+        fr[j] = min(fr[j], max(t1, 0.0) if hit else 1.0)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -153,9 +138,8 @@ def sense_robot(sol: np.ndarray, own: int, skip: int, heading: float, c: float, 
     x, y = sol[own, SX], sol[own, SY]
     r, z = robots[k, RRAD], robots[k, RSENSZ]
     reach = r + robots[k, RIRRANGE]
-    for i in range(fr.shape[0]):
-        for m in range(fr.shape[1]):
-            fr[i, m] = 1.0
+    for j in range(fr.shape[0]):
+        fr[j] = 1.0
     touching = False
     busy = margin > robots[k, RIRRANGE]
     for i in range(sol.shape[0]):
@@ -165,10 +149,11 @@ def sense_robot(sol: np.ndarray, own: int, skip: int, heading: float, c: float, 
                 busy = busy or near(sol, i, x, y, r + margin)
                 if sol[i, SZLO] <= robots[k, RZHI] and sol[i, SZHI] >= robots[k, RZLO]:
                     touching = touching or near(sol, i, x, y, r + contact)
-    for i in range(ir_ends.shape[1]):
+    rays = ir_ends.shape[2] // out_ir.shape[2]
+    for i in range(out_ir.shape[2]):
         fmin = 1.0
-        for m in range(ir_ends.shape[2]):
-            fmin = min(fmin, fr[i, m])
+        for m in range(rays):
+            fmin = min(fmin, fr[i * rays + m])
         out_ir[p, k, i] = ir_response(fmin, reach, robots[k, RIRRANGE], robots[k, RIREXP])
     if lights.shape[0] == 0 and not robots[k, RCAM] and not robots[k, RGRIP]:
         for i in range(out_light.shape[2]):
