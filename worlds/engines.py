@@ -3,9 +3,12 @@ controller before it is built.
 
 A scene (:class:`~evosub.worlds.scene.SceneSpec`) runs on an *engine* chosen by name from
 :data:`ENGINES` — ``pybullet``, the physics reference — and the cart-pole
-(:class:`~evosub.worlds.pole.PoleConfig`) is its own numpy world. Engines are registered as
-``"module:Class"`` paths, imported when first chosen, so naming one never loads another's
-libraries. A new engine is one entry here and a pass of :func:`evosub.worlds.contract.check_world`.
+(:class:`~evosub.worlds.pole.PoleConfig`) is its own numpy world. ``kinematic``
+(:mod:`evosub.worlds.kinematic`, numba) advances a whole batch in one compiled call per step,
+for bulk evolution; ``pybullet`` is the reference to validate, replay and render in. Engines
+are registered as ``"module:Class"`` paths, imported when first chosen, so naming one never
+loads another's libraries. A new engine is one entry here and a pass of
+:func:`evosub.worlds.contract.check_world`.
 
 :func:`interface` gives a world's channels and actuators from its spec alone, so building a
 controller (to check an architecture, or to write a champion) never opens a simulator.
@@ -22,7 +25,13 @@ from evosub.worlds.scene import SceneSpec
 
 WorldSpec: TypeAlias = SceneSpec | PoleConfig
 
-ENGINES: Registry[Any] = Registry("engine", {"pybullet": "evosub.worlds.bullet:BulletWorld"})
+ENGINES: Registry[Any] = Registry(
+    "engine",
+    {
+        "pybullet": "evosub.worlds.bullet:BulletWorld",
+        "kinematic": "evosub.worlds.kinematic:KinematicWorld",
+    },
+)
 
 DEFAULT_ENGINE = "pybullet"
 
