@@ -49,7 +49,7 @@ MAY_IMPORT = {
     "run": RUNTIME | {"robots", "worlds", "spec", "plots", "numpy"},
     "commands": RUNTIME | {"robots", "worlds", "spec", "plots", "run", "numpy", "yaml",
                            "pybullet"},
-    "cli": RUNTIME | {"spec", "plots", "commands", "numpy"},
+    "cli": RUNTIME | {"root", "spec", "plots", "commands", "numpy"},
 }
 THIRD_PARTY = {"numpy", "networkx", "pybullet", "numba", "yaml", "matplotlib", "imageio",
                "ray", "rclpy", "gymnasium", "pettingzoo", "py_trees"}
@@ -78,6 +78,8 @@ def _imports(path: Path) -> list[tuple[int, str, bool]]:
 
 
 def _folder_of(module: str) -> str | None:
+    if module == "evosub":
+        return "root"  # the package itself: its version, its lazy load_world
     for prefix in sorted(FOLDERS, key=len, reverse=True):
         if module == prefix or module.startswith(prefix + "."):
             return FOLDERS[prefix]
