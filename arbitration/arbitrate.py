@@ -50,19 +50,15 @@ class Arbitration:
 
 
 def transitive_closure(adj: np.ndarray) -> np.ndarray:
-    """Reachability by one or more edges, ``(P, M, M)`` bool, by repeated squaring.
+    """Reachability by one or more edges, ``(P, M, M)`` bool (Warshall's algorithm).
 
-    ``ceil(log2 M) + 1`` boolean products; the loop runs over path-length doublings, not
-    over batch entries.
+    One vectorised update per intermediate module ``k`` — M whole-batch operations, none over
+    batch entries; for the few modules of an architecture this is several times faster than
+    repeated boolean squaring, which builds ``(P, M, M, M)`` intermediates.
     """
-    reach = adj.copy()
-    m = adj.shape[-1]
-    steps = max(1, int(np.ceil(np.log2(max(m, 2)))) + 1)
-    for _ in range(steps):
-        nxt = reach | (reach[:, :, :, None] & reach[:, None, :, :]).any(axis=2)
-        if np.array_equal(nxt, reach):
-            break
-        reach = nxt
+    reach = np.array(adj, dtype=bool, copy=True)
+    for k in range(reach.shape[-1]):
+        reach |= reach[:, :, k, None] & reach[:, None, k, :]
     return reach
 
 
