@@ -31,6 +31,8 @@ test: install
 
 bench: install
 	$(BIN)/python benchmarks/bench.py
+	$(BIN)/python benchmarks/kinematic.py
+	$(BIN)/python benchmarks/evolve_engines.py recharge esp_avoid ctrnn_line
 
 reference: install
 	$(BIN)/python -m pytest -q -m slow tests/reference -s

@@ -173,7 +173,7 @@ def _parser() -> argparse.ArgumentParser:
                    help="which epoch of the episode to play (its reward side; default 0)")
     p.add_argument("--gif", action="store_true", help="also write episode.gif")
     p.add_argument("--engine", default=None,
-                   help="engine to replay on (default: the experiment's episode.engine)")
+                   help="engine to replay on (default pybullet, the physics reference)")
     p.add_argument(
         "--trace",
         action="store_true",

@@ -8,6 +8,10 @@ description: >
   so that the architecture already does the task tolerably.
 world: collect
 episode:
+  # Evolution runs on the kinematic engine (numba; tests/worlds/test_kinematic_*.py: the
+  # same sensors to 1e-6 where walls are flat, the same trajectories in free space) and every
+  # generation's best is re-checked in pybullet, the physics reference (evolution.validation).
+  engine: kinematic
   # As recharge.yaml (stage 1): 200 actions of 0.5 s, about twice a battery life.
   control_dt: 0.5
   steps: 200
@@ -74,6 +78,8 @@ task:
   name: collect
   params: {grasp_bonus: 0.5, release_bonus: 0.5}
 evolution:
+  batch: 1000               # kinematic: the whole generation in one batch
+  validation: {engine: pybullet, top: 3, episodes: 3}
   # Population 80: see recharge.yaml (Floreano and Mondada's, via seed 002 §1).
   population: 80
   generations: 20

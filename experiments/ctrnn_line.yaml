@@ -10,6 +10,10 @@ description: >
   and turn back.
 world: line
 episode:
+  # Evolution runs on the kinematic engine (numba; tests/worlds/test_kinematic_*.py: the
+  # same sensors to 1e-6 where walls are flat, the same trajectories in free space) and every
+  # generation's best is re-checked in pybullet, the physics reference (evolution.validation).
+  engine: kinematic
   # 150 sensory-motor steps of 100 ms per trial (15 s), 6 trials per epoch,
   # 3 epochs per individual (seed 004 §3).
   control_dt: 0.1
@@ -56,6 +60,8 @@ task:
   # steps on the reward zone in trials with reward left (f1) and right (f2).
   name: reward_time
 evolution:
+  batch: 1000               # kinematic: the whole generation in one batch
+  validation: {engine: pybullet, top: 2, episodes: 2}  # x 3 epochs of 6 trials each
   # "A simple genetic algorithm with rank-based selection was used. A
   # population of 100 neural controllers was evolved for 100 generations. At
   # every generation the best 20 individuals made 5 copies each. One copy of

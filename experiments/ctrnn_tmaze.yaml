@@ -8,6 +8,10 @@ description: >
   epoch, not per trial: the robot must remember, in them, where the reward was.
 world: tmaze
 episode:
+  # Evolution runs on the kinematic engine (numba; tests/worlds/test_kinematic_*.py: the
+  # same sensors to 1e-6 where walls are flat, the same trajectories in free space) and every
+  # generation's best is re-checked in pybullet, the physics reference (evolution.validation).
+  engine: kinematic
   # 4 epochs of 5 trials, 360 sensory-motor steps of 100 ms in the first trial
   # of each epoch and 180 in the others (seed 004 §4).
   control_dt: 0.1
@@ -57,6 +61,8 @@ task:
   # for the rest of the epoch. Summed over the 4 epochs: at most 20.
   name: reward_end
 evolution:
+  batch: 1000               # kinematic: the whole generation in one batch
+  validation: {engine: pybullet, top: 2, episodes: 1}  # x 4 epochs of 5 trials
   # "the population size was increased to 200, where 40 parents make 5 copies
   # each. The elite size was set to 5 ... The evolution was run for 200
   # generations and replicated 10 times." Crossover and mutation as in §3.

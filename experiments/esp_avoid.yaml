@@ -10,6 +10,10 @@ description: >
   alone without waypoints).
 world: cluttered
 episode:
+  # Evolution runs on the kinematic engine (numba; tests/worlds/test_kinematic_*.py: the
+  # same sensors to 1e-6 where walls are flat, the same trajectories in free space) and every
+  # generation's best is re-checked in pybullet, the physics reference (evolution.validation).
+  engine: kinematic
   # The seed's trials last 7500 time steps and its robots have no battery.
   # 120 actions of 0.3 s (36 s) stay within the Khepera's virtual battery
   # (40 s at full speed, robots/models/khepera.yaml), so Phi measures moving
@@ -58,4 +62,5 @@ evolution:
   seed: 0
   genome:
     encoding: real         # the genes are the weights
-  batch: 40
+  batch: 1000               # kinematic: the whole generation in one batch
+  validation: {engine: pybullet, top: 3, episodes: 3}

@@ -9,6 +9,10 @@ description: >
   at birth and change every action.
 world: corridor
 episode:
+  # Evolution runs on the kinematic engine (numba; tests/worlds/test_kinematic_*.py: the
+  # same sensors to 1e-6 where walls are flat, the same trajectories in free space) and every
+  # generation's best is re-checked in pybullet, the physics reference (evolution.validation).
+  engine: kinematic
   # "the robot was let free to move for 24 s (80 motor actions) ... Each
   # sensorimotor loop lasted 300 ms".
   control_dt: 0.3
@@ -38,6 +42,8 @@ task:
   # Φ = V (1 − √Δv)(1 − i) per action, normalised by the 80 actions.
   name: phi
 evolution:
+  batch: 1000               # kinematic: the whole generation in one batch
+  validation: {engine: pybullet, top: 3, episodes: 3}
   # "A simple genetic algorithm (as described in [20]) was employed": Goldberg's
   # fitness-proportional selection, single-point crossover, bit mutation. The
   # seed gives no population size or rates: 80 as for R1 (Floreano and

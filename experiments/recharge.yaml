@@ -8,6 +8,10 @@ description: >
   them.
 world: recharge
 episode:
+  # Evolution runs on the kinematic engine (numba; tests/worlds/test_kinematic_*.py: the
+  # same sensors to 1e-6 where walls are flat, the same trajectories in free space) and every
+  # generation's best is re-checked in pybullet, the physics reference (evolution.validation).
+  engine: kinematic
   # Seed 003 §1.5.1 limits life to 200 actions, "roughly corresponding to twice
   # the battery life span", with a battery lasting 40–60 s: so one action every
   # 0.5 s (200 actions = 100 s). §1.3's 300 ms is the corridor experiment's; at
@@ -54,6 +58,8 @@ task:
   # 0.40 only a robot that recharges.
   name: phi
 evolution:
+  batch: 1000               # kinematic: the whole generation in one batch
+  validation: {engine: pybullet, top: 3, episodes: 3}
   # Seed 003 gives no population size: 80 is the population of Floreano and
   # Mondada's Khepera runs that seed 002 §1 recounts. 20 generations: "after
   # only 20 generations, there are individuals who are capable of performing

@@ -37,6 +37,10 @@ from evosub.worlds.tasks import arena_bounds
 
 logger = logging.getLogger("evosub")
 
+REPLAY_ENGINE = "pybullet"
+"""Replays run on the physics reference (and its renderer) unless told otherwise: what a
+champion evolved on the kinematic engine does in pybullet is the question a replay answers."""
+
 
 class StateTrace:
     """Every traceable generator's state after each control step, for one batch entry.
@@ -183,7 +187,7 @@ def replay(
     scene = experiment.world
     if not isinstance(scene, SceneSpec):
         raise TypeError("replay records a robot in a scene; the cart-pole has none")
-    with experiment.make_world(batch=1, engine=engine) as world:
+    with experiment.make_world(batch=1, engine=engine or REPLAY_ENGINE) as world:
         ctl = controller if controller is not None else experiment.make_controller()
         dt = scene.control_dt
         frames_every = max(1, int(round(0.3 / dt))) if gif else 0

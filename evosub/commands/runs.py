@@ -15,7 +15,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from evosub.commands.replay import replay
+from evosub.commands.replay import REPLAY_ENGINE, replay
 from evosub.errors import SpecError
 from evosub.plots.fitness import fitness_png
 from evosub.plots.graph import graph_png
@@ -143,7 +143,7 @@ def run_replay(args: argparse.Namespace) -> int:
     )
     seed = experiment.spec.episode.seed if args.seed is None else args.seed
     epoch = getattr(args, "epoch", 0)
-    engine = getattr(args, "engine", None) or setup.engine
+    engine = getattr(args, "engine", None) or REPLAY_ENGINE
     if engine not in ENGINES:
         raise SpecError("--engine", 0, "", unknown_engine(engine))
     result = None

@@ -59,12 +59,18 @@ class Validator:
         self._entropy = [[setup.run_seed, VALIDATION_TAG, stage, r] for r in range(rows)]
         self._epochs = [r % epochs for r in range(rows)]
         self._evaluator = ChunkEvaluator(self.setup)
+        # the same episodes on the training engine, when it is another: the transfer gap
+        self._training = (
+            None if self.setup.engine == setup.engine
+            else ChunkEvaluator(replace(self.setup, engine=setup.engine))
+        )
 
-    def score(self, genes: np.ndarray) -> tuple[np.ndarray, list[str]]:
+    def score(self, genes: np.ndarray, evaluator: ChunkEvaluator | None = None
+              ) -> tuple[np.ndarray, list[str]]:
         """``(K,)`` validation scores of genomes ``(K, L)`` and any evaluation errors."""
         k, rows = genes.shape[0], len(self._entropy)
         seeds = [np.random.SeedSequence(e) for _ in range(k) for e in self._entropy]
-        raw, errors = self._evaluator.fitness_for_seeds(
+        raw, errors = (evaluator or self._evaluator).fitness_for_seeds(
             np.repeat(np.asarray(genes, dtype=np.float64), rows, axis=0), seeds, self._epochs * k
         )
         return aggregate_fitness(raw.reshape(k, 1, rows), trials=self.aggregate), errors
@@ -75,14 +81,21 @@ class Validator:
     ) -> tuple[dict[str, float], ValidatedChampion | None, list[str]]:
         """Score the generation's ``top`` by ``fitness``; the metrics and the new best.
 
-        Returns ``({"validation": score of the generation's best, "transfer_gap": mean
-        training − validation over the top}, the best so far, errors)``.
+        Returns ``({"validation": score of the generation's best, "transfer_gap": the mean over
+        the top of their score on the training engine minus their score on the validation
+        engine, the same validation episodes on both (training fitness minus validation score
+        when the engines are the same: what luck gave them)}, the best so far, errors)``.
         """
         ranked = np.where(np.isfinite(fitness), fitness, -np.inf)
         top = np.argsort(-ranked, kind="stable")[: self.spec.top]
         scores, errors = self.score(genes[top])
-        finite = np.isfinite(scores) & np.isfinite(ranked[top])
-        gap = float(np.mean(ranked[top][finite] - scores[finite])) if finite.any() else np.nan
+        if self._training is None:
+            reference = ranked[top]
+        else:
+            reference, more = self.score(genes[top], self._training)
+            errors += more
+        finite = np.isfinite(scores) & np.isfinite(reference)
+        gap = float(np.mean(reference[finite] - scores[finite])) if finite.any() else np.nan
         metrics = {"validation": float(scores[0]), "transfer_gap": gap}
         candidates = np.where(np.isfinite(scores), scores, -np.inf)
         j = int(np.argmax(candidates))
@@ -93,3 +106,5 @@ class Validator:
 
     def close(self) -> None:
         self._evaluator.close()
+        if self._training is not None:
+            self._training.close()

@@ -151,9 +151,11 @@ class ValidationSpec:
     ``episodes`` validation episodes — the same episodes every generation, seeded apart from
     every training episode — on ``engine`` (default: the experiment's own). The run's champion
     is the best by that validation score, not by one lucky training evaluation; ``metrics.csv``
-    gains the validation score of the generation's best and the transfer gap (training fitness
-    minus validation score, averaged over the ``top``). With a fast engine for evolution and
-    ``engine: pybullet`` here, the gap is what moving to the physics reference costs.
+    gains the validation score of the generation's best and the transfer gap, averaged over the
+    ``top``: with another ``engine`` than the training one, their score on the training engine
+    minus their score on ``engine``, the same validation episodes on both — what moving a
+    champion of the kinematic engine into pybullet costs; with the same engine, training
+    fitness minus validation score — what luck gave them.
     """
 
     top: int = 3
