@@ -36,7 +36,8 @@ def test_esp_avoid_run_folder_is_complete(avoid_four):
     assert spec["evolution"]["optimiser"] == "esp"
     assert spec["evolution"]["esp"]["population"] == 4 and spec["evolution"]["esp"]["trials"] == 2
     fitness, _, controller = champion(avoid_four)
-    assert fitness == max(float(r["best"]) for r in rows)
+    # the champion is the best of the generations' bests re-scored in pybullet
+    assert fitness >= max(float(r["validation"]) for r in rows)
     # no activation genes (evolve: false): the genome is the ESP network, one segment per
     # sub-population, and the embeddable controller carries exactly those weights
     genome = load_genome(avoid_four / "champion.genome.json")

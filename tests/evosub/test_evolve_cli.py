@@ -42,7 +42,8 @@ def test_evolve_writes_a_complete_run_folder(tmp_path, capsys):
         assert str(out / name) in captured.out and (out / name).stat().st_size > 0
     assert (out / "fitness.png").read_bytes()[:4] == b"\x89PNG"
     rows = metrics(out, drop_seconds=False)
-    assert list(rows[0]) == list(METRICS_COLUMNS)
+    # recharge re-checks each generation's best in pybullet (evolution.validation)
+    assert list(rows[0]) == [*METRICS_COLUMNS, "validation", "transfer_gap"]
     assert [r["generation"] for r in rows] == ["0", "1"] and rows[1]["total_evaluations"] == "8"
     assert float(rows[1]["best"]) >= float(rows[1]["mean"]) >= 0
     # the resolved spec names every default, including the overrides
@@ -60,7 +61,8 @@ def test_evolve_writes_a_complete_run_folder(tmp_path, capsys):
     # the champion: a genome file and an embeddable controller that acts like the evolved one
     fitness, _, controller = champion(out)
     genome = load_genome(out / "champion.genome.json")
-    assert genome.metadata["fitness"] == fitness == max(float(r["best"]) for r in rows)
+    # the champion: the best of the generations' bests re-scored on the validation episodes
+    assert genome.metadata["fitness"] == fitness >= max(float(r["validation"]) for r in rows)
     ctl = Controller.from_dict(controller)
     assert ctl.names == ("wander", "follow_light", "recharge", "avoid")
     ctl.reset(1)

@@ -46,3 +46,30 @@ def test_the_champion_is_the_best_by_validation_score_and_resume_keeps_it(tmp_pa
     assert main(["resume", str(again), "--generations", "3"]) == 0
     assert metrics(again) == rows
     assert json.loads((again / "champion.json").read_text())["genome"] == record["genome"]
+
+
+def test_set_episode_engine_switches_the_engine_evolution_runs_on():
+    from evosub.commands.runs import prepare_experiment
+    from evosub.run.evaluate import ChunkEvaluator
+    from evosub.run.setup import stage_setup
+    from evosub.worlds.bullet import BulletWorld
+    from evosub.worlds.kinematic import KinematicWorld
+
+    for engine, cls in (("pybullet", BulletWorld), ("kinematic", KinematicWorld)):
+        setup = stage_setup(prepare_experiment("recharge", [f"episode.engine={engine}"]), 0)
+        evaluator = ChunkEvaluator(setup)
+        try:
+            world, _ = evaluator._ensure(2)
+            assert setup.engine == engine and isinstance(world, cls)
+        finally:
+            evaluator.close()
+
+
+def test_the_transfer_gap_compares_both_engines_on_the_same_episodes(tmp_path):
+    out = tmp_path / "r"
+    assert main(["evolve", "recharge", "--out", str(out), "--generations", "1", "--population",
+                 "6", "--set", "episode.steps=30", "-q"]) == 0
+    row = metrics(out)[0]
+    # the kinematic engine and pybullet agree closely on the recharge arena: same individuals,
+    # same episodes, a gap far below the spread of fitness in a generation
+    assert abs(float(row["transfer_gap"])) < 0.05 and float(row["validation"]) > 0
