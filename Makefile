@@ -17,7 +17,8 @@ $(STAMP): $(BIN)/python pyproject.toml
 install: $(STAMP)
 
 # Evolve seed 003's recharge architecture (stage 1, R1) on a small budget (half the
-# seed's generations; about a minute here), then replay the champion and draw its graph.
+# seed's generations; under a minute here on the kinematic engine), then replay the champion
+# in pybullet and draw its graph.
 run: install
 	$(BIN)/evosub evolve experiments/recharge.yaml --out runs/default --force \
 		--generations 10 --workers 2
