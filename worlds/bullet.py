@@ -18,32 +18,25 @@ import numpy as np
 
 from evosub.robots.body import CLEARANCE, ray_mask
 from evosub.robots.gripper import GripperBank
-from evosub.robots.model import RobotModel
 from evosub.robots.physics import pb
 from evosub.robots.sensors import add_noise
 from evosub.worlds.build import Client, build_client
-from evosub.worlds.engines import interface
 from evosub.worlds.placement import scatter, start_poses
 from evosub.worlds.scene import SceneSpec
+from evosub.worlds.scene_world import SceneWorld
 from evosub.worlds.sensing import RayLayout, cast
-from evosub.worlds.zones import ZoneTable
 
 Seed = int | np.random.SeedSequence
 
 
-class BulletWorld:
+class BulletWorld(SceneWorld):
     """``batch`` copies of a scene in pybullet; arrays are ``(batch, robots, width)``."""
 
+    _battery: np.ndarray  # (set by SceneWorld; declared for mypy, which loses them here)
+    _closed: bool
+
     def __init__(self, scene: SceneSpec, batch: int = 1) -> None:
-        if batch < 1:
-            raise ValueError(f"batch must be >= 1, got {batch}")
-        self.scene = scene
-        self.batch = batch
-        self.models: list[RobotModel] = [r.model for r in scene.robots]  # type: ignore[misc]
-        self.n_robots = len(self.models)
-        self.channels, self.actuators = interface(scene)
-        self.model = self.models[0]
-        self.zones = ZoneTable.from_specs(scene.zones)
+        super().__init__(scene, batch)
         self.lights = np.array(
             [(*light.position, light.intensity, light.falloff) for light in scene.lights],
             dtype=float,
@@ -77,19 +70,10 @@ class BulletWorld:
         self._masks = [ray_mask(k) for k in range(self.n_robots)]
         shape = (batch, self.n_robots)
         self._poses = np.zeros((*shape, 3))
-        self._battery = np.ones(shape)
-        self._wheels = np.zeros((*shape, 2))
-        self._collision = np.zeros(shape, dtype=bool)
-        self._inside = np.zeros((*shape, len(self.zones.names)), dtype=bool)
-        self._on_charger = np.zeros(shape, dtype=bool)
         self._cos_h = np.ones(shape)
         self._sin_h = np.zeros(shape)
-        self._zone_enabled = np.tile(self.zones.enabled, (batch, 1))
         self._rngs: list[np.random.Generator] = [np.random.default_rng(0) for _ in range(batch)]
-        self._obs: dict[str, np.ndarray] = {}
         self._noise_rows: np.ndarray | None = None
-        self.steps = 0
-        self._closed = False
 
     # -- life cycle ---------------------------------------------------------------------
     def reset(
@@ -102,11 +86,7 @@ class BulletWorld:
         noise, whatever the batch it is in. A reset entry gets a full battery
         and the scene's zones.
         """
-        if len(seeds) != self.batch:
-            raise ValueError(
-                f"reset needs {self.batch} seeds (one per batch entry), got {len(seeds)}"
-            )
-        todo = np.ones(self.batch, dtype=bool) if mask is None else np.asarray(mask, dtype=bool)
+        todo = self._entries(seeds, mask)
         for i in np.flatnonzero(todo).tolist():
             self._rngs[i] = np.random.default_rng(seeds[i])
         for bank in self._grippers.values():
@@ -126,27 +106,16 @@ class BulletWorld:
                     uid, (*xy, spec.height / 2), (0, 0, 0, 1), physicsClientId=client.cid
                 )
                 pb.resetBaseVelocity(uid, (0, 0, 0), (0, 0, 0), physicsClientId=client.cid)
-        # Fresh arrays, not in-place writes: observations handed out earlier
-        # must never change under their holder's feet.
-        fresh = todo[:, None]
-        self._battery = np.where(fresh, 1.0, self._battery)
-        self._wheels = np.where(fresh[..., None], 0.0, self._wheels)
-        self._zone_enabled = np.where(fresh, self.zones.enabled, self._zone_enabled)
+        self._restart(todo)
         if todo.all():
-            self.steps = 0
             return self._sense()
-        # Only the restarted entries are read again: the others keep their readings (and
-        # their noise streams), so an entry never depends on another one being restarted.
         before = self._obs
-        self._noise_rows = todo
+        self._noise_rows = todo  # only the restarted entries draw noise
         try:
             fresh_obs = self._sense()
         finally:
             self._noise_rows = None
-        keep = ~todo[:, None, None]
-        self._obs = {k: np.where(keep, before[k], v) if k in before else v
-                     for k, v in fresh_obs.items()}
-        return dict(self._obs)
+        return self._keep_others(todo, before, fresh_obs)
 
     def step(self, commands: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
         """Advance every entry by one control step and return the new readings.
@@ -159,13 +128,7 @@ class BulletWorld:
                 open); without it the gripper keeps its last targets. A robot
                 whose battery is empty does not move.
         """
-        unknown = set(commands) - set(self.actuators)
-        if unknown:
-            known = ", ".join(self.actuators)
-            raise KeyError(f"unknown actuator(s) {sorted(unknown)} (this world has: {known})")
-        wheels = np.asarray(commands["wheels"], dtype=float)
-        if wheels.shape != self._wheels.shape:
-            raise ValueError(f"wheels must be {self._wheels.shape}, got {wheels.shape}")
+        wheels = self._wheel_commands(commands)
         if not np.isfinite(wheels).all():
             wheels = np.nan_to_num(wheels, nan=0.0, posinf=1.0, neginf=-1.0)
         wheels = np.minimum(np.maximum(wheels, -1.0), 1.0)
@@ -231,22 +194,12 @@ class BulletWorld:
             pb.disconnect(physicsClientId=client.cid)
         self._closed = True
 
-    def __enter__(self) -> BulletWorld:
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.close()
-
     # -- queries ------------------------------------------------------------------------
     def poses(self) -> np.ndarray:
         """``(batch, robots, 3)``: x, y (m) and heading (radians, in (-pi, pi])."""
         out = self._poses.copy()
         out[..., 2] = np.arctan2(self._sin_h, self._cos_h)
         return out
-
-    def observations(self) -> dict[str, np.ndarray]:
-        """The readings of the last ``reset`` or ``step`` (copies)."""
-        return {k: v.copy() for k, v in self._obs.items()}
 
     def events(self) -> dict[str, np.ndarray]:
         """Per-step facts a fitness needs, each ``(batch, robots)``.
@@ -258,16 +211,7 @@ class BulletWorld:
         With a gripper: ``holding`` (index of the object held, −1 none),
         ``grasped`` and ``released`` (this step).
         """
-        return {
-            "collision": self._collision.copy(),
-            "zone": self.zones.first(self._inside),
-            "on_charger": self.zones.of_kind(self._inside, "charger"),
-            "on_reward": self.zones.of_kind(self._inside, "reward"),
-            "in_poison": self.zones.of_kind(self._inside, "poison"),
-            "battery_empty": self._battery <= 0.0,
-            "wheels": self._wheels.copy(),
-            **self._gripper_events(),
-        }
+        return {**self._zone_events(), **self._gripper_events()}
 
     def _gripper_events(self) -> dict[str, np.ndarray]:
         if not self._grippers:
@@ -286,28 +230,8 @@ class BulletWorld:
                 out[i, j] = pb.getBasePositionAndOrientation(uid, physicsClientId=client.cid)[0]
         return out
 
-    def set_zone_enabled(self, name: str, enabled: np.ndarray | bool) -> None:
-        """Switch a zone on or off, per batch entry (e.g. the reward side of seed 004).
-
-        The current floor reading follows at once (its noise kept), so a robot that starts a
-        trial on a zone switched on before its first step sees it in that first step.
-        """
-        before = self.zones.floor_reading(self._inside)
-        self._zone_enabled = self._zone_enabled.copy()
-        self._zone_enabled[:, self.zones.index(name)] = enabled
-        self._inside = self.zones.inside(self._poses[..., :2], self._zone_enabled)
-        self._on_charger = self.zones.of_kind(self._inside, "charger")
-        change = (self.zones.floor_reading(self._inside) - before)[..., None]
-        if np.any(change):
-            floor = np.clip(self._obs["floor"] + change, 0.0, 1.0)
-            self._obs = {**self._obs, "floor": floor}
-
-    def set_battery(self, charge: np.ndarray | float) -> None:
-        """Set the battery charge, ``(batch, robots)`` or a scalar (tasks, tests)."""
-        self._battery = np.clip(np.broadcast_to(charge, self._battery.shape), 0.0, 1.0).astype(
-            float
-        )
-        self._obs = {**self._obs, "battery": self._battery[..., None].copy()}
+    def _xy(self) -> np.ndarray:
+        return self._poses[..., :2]
 
     @property
     def client_ids(self) -> list[int]:

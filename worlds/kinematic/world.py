@@ -20,32 +20,22 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-from evosub.robots.model import RobotModel
-from evosub.worlds.engines import interface
 from evosub.worlds.kinematic.kernel import advance
 from evosub.worlds.kinematic.layout import Layout
 from evosub.worlds.kinematic.motion import ARM, ARM_T, FINGERS, FINGERS_T, GRASPED, HELD, RELEASED
 from evosub.worlds.kinematic.placement import place, placement_tables
 from evosub.worlds.kinematic.rng import state_of
 from evosub.worlds.scene import SceneSpec
-from evosub.worlds.zones import ZoneTable
+from evosub.worlds.scene_world import SceneWorld
 
 Seed = int | np.random.SeedSequence
 
 
-class KinematicWorld:
-    """``batch`` copies of a scene; arrays are ``(batch, robots, width)`` (as ``World``)."""
+class KinematicWorld(SceneWorld):
+    """``batch`` copies of a scene; arrays are ``(batch, robots, width)`` (as ``BulletWorld``)."""
 
     def __init__(self, scene: SceneSpec, batch: int = 1) -> None:
-        if batch < 1:
-            raise ValueError(f"batch must be >= 1, got {batch}")
-        self.scene = scene
-        self.batch = batch
-        self.models: list[RobotModel] = [r.model for r in scene.robots]  # type: ignore[misc]
-        self.n_robots = len(self.models)
-        self.channels, self.actuators = interface(scene)  # as the pybullet engine's
-        self.model = self.models[0]
-        self.zones = ZoneTable.from_specs(scene.zones)
+        super().__init__(scene, batch)
         self._gripper = np.array([r.gripper is not None for r in scene.robots])
         self._has_gripper = bool(self._gripper.any())
         self._layout = Layout.build(scene, self.models)
@@ -53,21 +43,12 @@ class KinematicWorld:
         shape = (batch, self.n_robots)
         n_objects = len(scene.objects)
         self._pose = np.zeros((*shape, 3))
-        self._battery = np.ones(shape)
-        self._wheels = np.zeros((*shape, 2))
-        self._on_charger = np.zeros(shape, dtype=bool)
         self._objects = np.zeros((batch, n_objects, 3))
         self._grip = np.zeros((*shape, 5))  # arm, fingers, their targets, z at grasp
         self._gripi = np.full((*shape, 4), -1, dtype=np.int64)  # held, seen, grasped, released
         self._gripi[..., GRASPED:] = 0
-        self._zone_enabled = np.tile(self.zones.enabled, (batch, 1))
         self._rng = np.zeros((batch, 4), dtype=np.uint64)
         self._cache = np.ones((*shape, 3))  # cos, sin of each heading; anything near
-        self._collision = np.zeros(shape, dtype=bool)
-        self._inside = np.zeros((*shape, len(self.zones.names)), dtype=bool)
-        self._obs: dict[str, np.ndarray] = {}
-        self.steps = 0
-        self._closed = False
 
     # -- life cycle ---------------------------------------------------------------------
     def reset(
@@ -79,11 +60,7 @@ class KinematicWorld:
         their readings and their noise streams, so an entry never depends on another one
         being restarted.
         """
-        if len(seeds) != self.batch:
-            raise ValueError(
-                f"reset needs {self.batch} seeds (one per batch entry), got {len(seeds)}"
-            )
-        todo = np.ones(self.batch, dtype=bool) if mask is None else np.asarray(mask, dtype=bool)
+        todo = self._entries(seeds, mask)
         for i in np.flatnonzero(todo).tolist():
             self._rng[i] = state_of(np.random.default_rng(seeds[i]))
         # worlds.placement's start_poses and scatter, compiled, on the same streams
@@ -91,30 +68,17 @@ class KinematicWorld:
         self._grip[todo] = 0.0
         self._gripi[todo, :, :GRASPED] = -1
         self._gripi[todo, :, GRASPED:] = 0
-        fresh = todo[:, None]
-        self._battery = np.where(fresh, 1.0, self._battery)
-        self._wheels = np.where(fresh[..., None], 0.0, self._wheels)
-        self._zone_enabled = np.where(fresh, self.zones.enabled, self._zone_enabled)
+        self._restart(todo)
         if todo.all():
-            self.steps = 0
             return self._advance(False)
         before, streams = self._obs, self._rng[~todo].copy()
         fresh_obs = self._advance(False)
         self._rng[~todo] = streams  # the others drew noise in the kernel: undo that
-        keep = ~todo[:, None, None]
-        self._obs = {k: np.where(keep, before[k], v) if k in before else v
-                     for k, v in fresh_obs.items()}
-        return dict(self._obs)
+        return self._keep_others(todo, before, fresh_obs)
 
     def step(self, commands: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
         """Advance every entry by one control step (the commands of ``World.step``)."""
-        unknown = set(commands) - set(self.actuators)
-        if unknown:
-            known = ", ".join(self.actuators)
-            raise KeyError(f"unknown actuator(s) {sorted(unknown)} (this world has: {known})")
-        wheels = np.asarray(commands["wheels"], dtype=float)
-        if wheels.shape != self._wheels.shape:
-            raise ValueError(f"wheels must be {self._wheels.shape}, got {wheels.shape}")
+        wheels = self._wheel_commands(commands)
         # a fresh copy: the kernel makes it the commands applied (NaN 0, clipped, an
         # empty battery's zeroed), as World.step does in numpy
         self._wheels = np.array(wheels, dtype=float, order="C")
@@ -139,16 +103,6 @@ class KinematicWorld:
             grip[..., FINGERS_T] = np.where(frozen, grip[..., FINGERS], grip[..., FINGERS_T])
         self._grip[:, self._gripper] = grip
 
-    def close(self) -> None:
-        """Nothing to release (no clients); idempotent, as the protocol asks."""
-        self._closed = True
-
-    def __enter__(self) -> KinematicWorld:
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.close()
-
     # -- queries ------------------------------------------------------------------------
     def poses(self) -> np.ndarray:
         """``(batch, robots, 3)``: x, y (m) and heading (radians, in (-pi, pi])."""
@@ -156,21 +110,9 @@ class KinematicWorld:
         out[..., 2] = np.arctan2(np.sin(self._pose[..., 2]), np.cos(self._pose[..., 2]))
         return out
 
-    def observations(self) -> dict[str, np.ndarray]:
-        """The readings of the last ``reset`` or ``step`` (copies)."""
-        return {k: v.copy() for k, v in self._obs.items()}
-
     def events(self) -> dict[str, np.ndarray]:
         """Per-step facts a fitness needs, each ``(batch, robots)`` (see ``World.events``)."""
-        out = {
-            "collision": self._collision.copy(),
-            "zone": self.zones.first(self._inside),
-            "on_charger": self.zones.of_kind(self._inside, "charger"),
-            "on_reward": self.zones.of_kind(self._inside, "reward"),
-            "in_poison": self.zones.of_kind(self._inside, "poison"),
-            "battery_empty": self._battery <= 0.0,
-            "wheels": self._wheels.copy(),
-        }
+        out = self._zone_events()
         if self._has_gripper:
             out["holding"] = self._gripi[..., HELD].copy()
             out["grasped"] = self._gripi[..., GRASPED] != 0
@@ -181,24 +123,8 @@ class KinematicWorld:
         """``(batch, objects, 3)`` positions of the movable objects."""
         return self._objects.copy()
 
-    def set_zone_enabled(self, name: str, enabled: np.ndarray | bool) -> None:
-        """Switch a zone on or off, per batch entry (as ``World.set_zone_enabled``)."""
-        before = self.zones.floor_reading(self._inside)
-        self._zone_enabled = self._zone_enabled.copy()
-        self._zone_enabled[:, self.zones.index(name)] = enabled
-        self._inside = self.zones.inside(self._pose[..., :2], self._zone_enabled)
-        self._on_charger = np.ascontiguousarray(self.zones.of_kind(self._inside, "charger"))
-        change = (self.zones.floor_reading(self._inside) - before)[..., None]
-        if np.any(change):
-            floor = np.clip(self._obs["floor"] + change, 0.0, 1.0)
-            self._obs = {**self._obs, "floor": floor}
-
-    def set_battery(self, charge: np.ndarray | float) -> None:
-        """Set the battery charge, ``(batch, robots)`` or a scalar (tasks, tests)."""
-        self._battery = np.clip(np.broadcast_to(charge, self._battery.shape), 0.0, 1.0).astype(
-            float
-        )
-        self._obs = {**self._obs, "battery": self._battery[..., None].copy()}
+    def _xy(self) -> np.ndarray:
+        return self._pose[..., :2]
 
     # -- internals ----------------------------------------------------------------------
     def _advance(self, move: bool) -> dict[str, np.ndarray]:
