@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from typing import Any, TypeAlias
 
-from evosub.registry import Registry
+from evosub.registry import Registry, unknown_name_hint
 from evosub.worlds.pole import PoleConfig, PoleWorld
 from evosub.worlds.protocol import World
 from evosub.worlds.scene import SceneSpec
@@ -34,6 +34,11 @@ ENGINES: Registry[Any] = Registry(
 )
 
 DEFAULT_ENGINE = "pybullet"
+
+
+def unknown_engine(name: str) -> str:
+    """The message for an engine name no entry of :data:`ENGINES` has (closest suggested)."""
+    return f"unknown engine {name!r} ({unknown_name_hint(name, sorted(ENGINES))})"
 
 
 def interface(spec: WorldSpec) -> tuple[dict[str, int], tuple[str, ...]]:

@@ -30,10 +30,9 @@ from evosub.spec.experiment import (
     ExperimentSpec,
     check_experiment,
     experiment_path,
-    unknown_engine,
 )
 from evosub.spec.overrides import load_with_overrides
-from evosub.worlds.engines import ENGINES
+from evosub.worlds.engines import ENGINES, unknown_engine
 from evosub.worlds.scene import SceneSpec
 
 logger = logging.getLogger("evosub")

@@ -23,7 +23,7 @@ from evosub.errors import SpecValueError
 from evosub.evolution import make_selection
 from evosub.evolution.variation import check_crossover, check_mutations
 from evosub.genomes import MAX_BITS
-from evosub.worlds.engines import ENGINES
+from evosub.worlds.engines import ENGINES, unknown_engine
 from evosub.worlds.tasks import Task, TaskError, make_task, task_class, task_params
 
 
@@ -167,8 +167,7 @@ class ValidationSpec:
             if getattr(self, key) < 1:
                 raise SpecValueError(key, f"must be >= 1, got {getattr(self, key)}")
         if self.engine is not None and self.engine not in ENGINES:
-            raise SpecValueError("engine", f"unknown engine {self.engine!r} (expected one of: "
-                                 f"{', '.join(ENGINES)})")
+            raise SpecValueError("engine", unknown_engine(self.engine))
 
 
 @dataclass(frozen=True)

@@ -15,7 +15,6 @@ from pathlib import Path
 
 from evosub.arbitration import Controller
 from evosub.errors import Source, SpecError, SpecValueError
-from evosub.registry import unknown_name_hint
 from evosub.spec.architecture import ArchitectureSpec, build_controller, check_architecture
 from evosub.spec.evolution import (
     EvolutionSpec,
@@ -28,7 +27,14 @@ from evosub.spec.evolution import (
 from evosub.spec.reader import load
 from evosub.spec.scenes import load_scene, scene_path
 from evosub.spec.stock import find, stock_names
-from evosub.worlds.engines import DEFAULT_ENGINE, ENGINES, WorldSpec, interface, make_world
+from evosub.worlds.engines import (
+    DEFAULT_ENGINE,
+    ENGINES,
+    WorldSpec,
+    interface,
+    make_world,
+    unknown_engine,
+)
 from evosub.worlds.episode import PoisonSchedule, RewardSchedule, TrialPlan, single_trial
 from evosub.worlds.protocol import World
 from evosub.worlds.scene import SceneSpec, check_scene
@@ -65,8 +71,7 @@ class EpisodeSpec:
 
     def __post_init__(self) -> None:
         if self.engine not in ENGINES:
-            raise SpecValueError("engine", f"unknown engine {self.engine!r} (expected one of: "
-                                 f"{', '.join(ENGINES)})")
+            raise SpecValueError("engine", unknown_engine(self.engine))
         if self.steps < 1:
             raise SpecValueError("steps", f"must be >= 1, got {self.steps}")
         if self.control_dt is not None and not self.control_dt > 0:
@@ -166,11 +171,6 @@ class Experiment:
         return build_controller(
             self.spec.architecture, channels, actuators, self.source, ("architecture",)
         )
-
-
-def unknown_engine(name: str) -> str:
-    """The message for an engine name no registry entry has."""
-    return f"unknown engine {name!r} ({unknown_name_hint(name, sorted(ENGINES))})"
 
 
 def body(world: WorldSpec, task: TaskSpec) -> tuple[dict[str, int], tuple[str, ...]]:
