@@ -62,7 +62,7 @@ class Layout:
     ir_ends: np.ndarray  # (R, 2, S * M) ray ends in the robot frame (x row, y row)
     sensor_axes: np.ndarray  # (R, S, 2) cos, sin of each sensor's axis
     cam_angles: np.ndarray  # (R, Npix) pixel directions (padded)
-    cam_ends: np.ndarray  # (R, Npix, 2) pixel ray ends in the robot frame
+    cam_ends: np.ndarray  # (R, 2, Npix) pixel ray ends in the robot frame (x row, y row)
     cam_bounds: np.ndarray  # (R, C + 1) int: sector boundaries in pixels
     lights: np.ndarray  # (L, 5)
     zones: np.ndarray  # (Z, 7)
@@ -199,17 +199,18 @@ def _camera_tables(scene: SceneSpec, models: list[RobotModel]) -> dict:
     n_sectors = sectors.pop() if sectors else 0
     width = max([c.pixels for c in cams if c is not None], default=0)
     angles = np.zeros((len(cams), width))
-    ends = np.zeros((len(cams), width, 2))
+    ends = np.zeros((len(cams), 2, width))
     bounds = np.zeros((len(cams), n_sectors + 1), dtype=np.int64)
     for k, c in enumerate(cams):
         if c is None:
             continue
         angles[k, : c.pixels] = c.pixel_angles()
         sight = models[k].radius + c.range
-        ends[k, : c.pixels] = np.stack([sight * np.cos(angles[k]), sight * np.sin(angles[k])], -1)[
-            : c.pixels
+        ends[k, :, : c.pixels] = sight * np.stack([np.cos(angles[k]), np.sin(angles[k])])[
+            :, : c.pixels
         ]
         bounds[k] = np.append(c.sector_starts(), c.pixels)
+    ends = np.ascontiguousarray(ends)
     return {"cam_angles": angles, "cam_ends": ends, "cam_bounds": bounds, "n_sectors": n_sectors}
 
 

@@ -204,22 +204,76 @@ def _light(x: float, y: float, z: float, c: float, s: float, r: float, threshold
 
 
 @njit(cache=True, error_model="numpy")
+def _fan_solid(sol: np.ndarray, i: int, x: float, y: float, z: float, c: float, s: float,
+               ends: np.ndarray, n: int, t: np.ndarray, fr: np.ndarray, who: np.ndarray) -> None:
+    """Lower each camera ray's fraction ``fr[:n]`` to its hit on solid ``i``, noting ``who``.
+
+    The camera's pixel rays are horizontal and start together, as the IR rays: the
+    solid's frame is worked out once, then every ray's fraction goes into ``t`` in a
+    loop without branches (the CPU's vector units run it), and a second pass keeps the
+    nearer hit — the first solid (lowest row) among equal fractions, as ``first_hit``.
+    """
+    if not (sol[i, SZLO] <= z <= sol[i, SZHI]):
+        return
+    px, py = x - sol[i, SX], y - sol[i, SY]
+    if sol[i, SKIND] == BOX:
+        cb, sb, hx, hy = sol[i, SCOS], sol[i, SSIN], sol[i, SHX], sol[i, SHY]
+        lx, ly = cb * px + sb * py, -sb * px + cb * py
+        cr, sr = c * cb + s * sb, s * cb - c * sb  # the robot's heading in the box frame
+        for j in range(n):
+            ex, ey = ends[0, j], ends[1, j]
+            ix = 1.0 / (cr * ex - sr * ey)
+            iy = 1.0 / (sr * ex + cr * ey)
+            t1, t2 = (-hx - lx) * ix, (hx - lx) * ix
+            t3, t4 = (-hy - ly) * iy, (hy - ly) * iy
+            t_in = max(max(min(t1, t2), min(t3, t4)), 0.0)
+            t_out = min(min(max(t1, t2), max(t3, t4)), 1.0)
+            t[j] = t_in if t_in <= t_out else MISS
+    else:
+        cc = px * px + py * py - sol[i, SHX] * sol[i, SHX]
+        for j in range(n):
+            ex, ey = ends[0, j], ends[1, j]
+            dx, dy = c * ex - s * ey, s * ex + c * ey
+            b = px * dx + py * dy
+            aa = dx * dx + dy * dy
+            disc = b * b - aa * cc
+            sq = math.sqrt(max(disc, 0.0))
+            t1, t2 = (-b - sq) / aa, (-b + sq) / aa
+            hit = (disc >= 0.0) & (t2 >= 0.0) & (t1 <= 1.0) & ((cc <= 0.0) | (b < 0.0))
+            t[j] = max(t1, 0.0) if hit else MISS
+    for j in range(n):
+        nearer = t[j] < fr[j]
+        fr[j] = t[j] if nearer else fr[j]
+        who[j] = i if nearer else who[j]
+
+
+@njit(cache=True, error_model="numpy")
 def _camera(sol: np.ndarray, rows: np.ndarray, n: int, x: float, y: float, z: float,
             c: float, s: float, h: float, bulb: float, angles: np.ndarray, ends: np.ndarray,
             bounds: np.ndarray, lights: np.ndarray, lit: np.ndarray, out: np.ndarray) -> None:
-    """``RayLayout.camera_readings``: pixel brightness (bulbs read 1), sector means."""
+    """``RayLayout.camera_readings``: pixel brightness (bulbs read 1), sector means.
+
+    All pixels are cast together, solid by solid (``_fan_solid``); each light's bearing
+    and apparent half width are worked out once, not once per pixel.
+    """
+    pixels = bounds[bounds.shape[0] - 1]
+    t, fr = np.empty(pixels), np.full(pixels, MISS)
+    who = np.full(pixels, -1, np.int64)
+    for m in range(n):
+        _fan_solid(sol, rows[m], x, y, z, c, s, ends, pixels, t, fr, who)
+    bearings = np.empty(lights.shape[0])
+    widths = np.empty(lights.shape[0])
+    for li in range(lights.shape[0]):
+        dx, dy = lights[li, 0] - x, lights[li, 1] - y
+        bearing = math.atan2(dy, dx) - h
+        bearings[li] = (bearing + math.pi) % (2 * math.pi) - math.pi
+        widths[li] = math.atan2(bulb, math.hypot(dx, dy)) if lit[li] else -1.0
     for sector in range(bounds.shape[0] - 1):
         total = 0.0
         for px in range(bounds[sector], bounds[sector + 1]):
-            ex, ey = ends[px, 0], ends[px, 1]
-            _, row = first_hit(sol, rows, n, x, y, z, x + c * ex - s * ey, y + s * ex + c * ey, z)
-            value = 0.0 if row < 0 else sol[row, SBRIGHT]
+            value = 0.0 if who[px] < 0 else sol[who[px], SBRIGHT]
             for li in range(lights.shape[0]):
-                dx, dy = lights[li, 0] - x, lights[li, 1] - y
-                bearing = math.atan2(dy, dx) - h
-                bearing = (bearing + math.pi) % (2 * math.pi) - math.pi
-                half_width = math.atan2(bulb, math.hypot(dx, dy))
-                if lit[li] and abs(angles[px] - bearing) <= half_width:
+                if abs(angles[px] - bearings[li]) <= widths[li]:
                     value = 1.0
             total += value
         out[sector] = total / (bounds[sector + 1] - bounds[sector])
