@@ -61,7 +61,9 @@ task:
   name: reward_time
 evolution:
   batch: 1000               # kinematic: the whole generation in one batch
-  validation: {engine: pybullet, top: 2, episodes: 2}  # x 3 epochs of 6 trials each
+  # x 3 epochs of 6 trials each, every 5th generation: in pybullet these 12 epochs take ~20 s,
+  # 8x a kinematic generation (docs/evolution.md "Validation")
+  validation: {engine: pybullet, top: 2, episodes: 2, every: 5}
   # "A simple genetic algorithm with rank-based selection was used. A
   # population of 100 neural controllers was evolved for 100 generations. At
   # every generation the best 20 individuals made 5 copies each. One copy of

@@ -62,7 +62,8 @@ task:
   name: reward_end
 evolution:
   batch: 1000               # kinematic: the whole generation in one batch
-  validation: {engine: pybullet, top: 2, episodes: 1}  # x 4 epochs of 5 trials
+  # x 4 epochs of 5 trials, every 5th generation: ~12 s in pybullet, twice a kinematic generation
+  validation: {engine: pybullet, top: 2, episodes: 1, every: 5}
   # "the population size was increased to 200, where 40 parents make 5 copies
   # each. The elite size was set to 5 ... The evolution was run for 200
   # generations and replicated 10 times." Crossover and mutation as in §3.

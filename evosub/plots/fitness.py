@@ -58,15 +58,17 @@ def fitness_png(
             for r, rows in enumerate(per_run):
                 values[r, : len(rows)] = [row.get(key, np.nan) for row in rows]
             label = key if s == 0 else None
+            seen = np.isfinite(values).any(axis=0)  # validation may skip generations (every)
+            values, xs = values[:, seen], x[seen]
             if len(per_run) == 1:
-                ax.plot(x, values[0], color=colours[key], lw=1.6, label=label, marker=".")
+                ax.plot(xs, values[0], color=colours[key], lw=1.6, label=label, marker=".")
             else:
                 with np.errstate(all="ignore"):
                     med = np.nanmedian(values, axis=0)
                     lo, hi = np.nanpercentile(values, [25, 75], axis=0)
-                ax.plot(x, med, color=colours[key], lw=1.6,
+                ax.plot(xs, med, color=colours[key], lw=1.6,
                         label=None if label is None else f"{key} (median of {len(per_run)})")
-                ax.fill_between(x, lo, hi, color=colours[key], alpha=0.2, lw=0)
+                ax.fill_between(xs, lo, hi, color=colours[key], alpha=0.2, lw=0)
         if s:
             ax.axvline(offset - 0.5, color="#888888", ls=":", lw=1)
         ax.annotate(f"stage {name}", (offset, 1.0), xycoords=("data", "axes fraction"),

@@ -191,6 +191,13 @@ class Run:
                           self.spec.stages[self.stage].name, self.elapsed,
                           reached[0] if reached else None)
 
+    def _validates(self, generation: int, budget: int) -> bool:
+        """Whether this generation's best is re-checked: every n-th, and a stage's last."""
+        check = self.spec.evolution.validation
+        assert check is not None
+        return (generation % check.every == 0 or generation + 1 >= budget
+                or self._reached_target())
+
     def _reached_target(self) -> bool:
         target = self.spec.evolution.target
         champ = None if self.optimiser is None else self.optimiser.champion
@@ -239,22 +246,23 @@ class Run:
             raw = evaluator.evaluate(genes, len(self.metrics))
             fitness = aggregate_fitness(raw[:, None, :], trials=spec.evolution.aggregate)
             stats = optimiser.tell(fitness)
-            seconds = time.perf_counter() - start
-            self.elapsed += seconds
             done = self.metrics[-1]["total_evaluations"] if self.metrics else 0
             self.metrics.append({
                 "stage": stage.name, "generation": stats.generation, "best": stats.best,
                 "mean": stats.mean, "median": stats.median, "std": stats.std,
                 "evaluations": int(raw.size), "total_evaluations": int(done + raw.size),
-                "nonfinite": stats.n_nonfinite, "seconds": seconds,
+                "nonfinite": stats.n_nonfinite,
             })
-            if validator is not None:
+            if validator is not None and self._validates(stats.generation, budget):
                 checked, self.validated, errors = validator.validate(
                     genes, fitness, stats.generation, self.validated)
                 for error in errors:
                     logger.error("generation %d: a validation episode failed:\n%s",
                                  stats.generation, error)
                 self.metrics[-1].update(checked)
+            seconds = time.perf_counter() - start  # the whole generation, validation included
+            self.elapsed += seconds
+            self.metrics[-1]["seconds"] = seconds
             if self._reached_target():  # for the first time: the loop stops here
                 self._record_target(fitness, raw.shape[1], done)
             self._checkpoint()

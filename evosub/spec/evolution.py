@@ -156,14 +156,19 @@ class ValidationSpec:
     minus their score on ``engine``, the same validation episodes on both — what moving a
     champion of the kinematic engine into pybullet costs; with the same engine, training
     fitness minus validation score — what luck gave them.
+
+    ``every`` validates only every n-th generation (and a stage's last): on a slow validation
+    engine the re-checks can cost more than the generation itself (64 camera rays a step in
+    pybullet), and the champion is then the best of the generations checked.
     """
 
     top: int = 3
     episodes: int = 10
     engine: str | None = None
+    every: int = 1
 
     def __post_init__(self) -> None:
-        for key in ("top", "episodes"):
+        for key in ("top", "episodes", "every"):
             if getattr(self, key) < 1:
                 raise SpecValueError(key, f"must be >= 1, got {getattr(self, key)}")
         if self.engine is not None and self.engine not in ENGINES:

@@ -48,6 +48,19 @@ def test_the_champion_is_the_best_by_validation_score_and_resume_keeps_it(tmp_pa
     assert json.loads((again / "champion.json").read_text())["genome"] == record["genome"]
 
 
+def test_validation_every_n_checks_every_nth_generation_and_the_last(tmp_path):
+    out = tmp_path / "pole"
+    every = ["--set", "evolution.validation={top: 2, episodes: 2, every: 3}"]
+    assert main(["evolve", "esp_double_pole", "--out", str(out), "--generations", "5",
+                 *POLE[2:-2], *every]) == 0
+    rows = metrics(out)
+    checked = [int(r["generation"]) for r in rows if r["validation"] not in ("", "nan")]
+    assert checked == [0, 3, 4]  # every third, and the stage's last
+    record = json.loads((out / "champion.json").read_text())
+    assert record["found_in_generation"] in checked
+    assert record["fitness"] >= max(float(rows[g]["validation"]) for g in checked)
+
+
 def test_set_episode_engine_switches_the_engine_evolution_runs_on():
     from evosub.commands.runs import prepare_experiment
     from evosub.run.evaluate import ChunkEvaluator
