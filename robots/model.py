@@ -27,9 +27,16 @@ class IRSpec:
 
     Each sensor casts ``rays`` rays spread over ``aperture`` degrees and reads
     the nearest hit, so a 10 mm object between two rays is not invisible.
-    The reading is ``(1 - d / range) ** exponent`` for a hit at distance ``d``
-    from the rim, 0 beyond ``range``. ``height`` is how high above the floor
-    the sensors sit (default: half the body's height).
+    ``height`` is how high above the floor the sensors sit (default: half the
+    body's height).
+
+    The response — the reading for a hit at distance ``d`` from the rim — is a
+    property of the model, read by both engines (:func:`evosub.robots.sensors.
+    ir_readings` and the kinematic kernel): either the formula
+    ``(1 - d / range) ** exponent``, or, with ``response``, a table of
+    ``[d, reading]`` points from a calibration, interpolated linearly. A table
+    starts at ``d = 0``, rises in ``d`` and ends at reading 0 no farther than
+    ``range`` (nothing is seen beyond it).
     """
 
     angles: tuple[float, ...]
@@ -38,12 +45,15 @@ class IRSpec:
     rays: int = 3
     exponent: float = 1.0
     height: float | None = None
+    response: tuple[tuple[float, float], ...] | None = None
 
     def __post_init__(self) -> None:
         if not self.angles:
             raise SpecValueError("angles", "needs at least one sensor angle (degrees)")
         _positive("range", self.range)
         _positive("exponent", self.exponent)
+        if self.response is not None:
+            self._check_response(self.response)
         if self.rays < 1:
             raise SpecValueError("rays", f"must be >= 1, got {self.rays}")
         if self.height is not None and not self.height > 0:
@@ -51,9 +61,35 @@ class IRSpec:
         if not 0 <= self.aperture < 180:
             raise SpecValueError("aperture", f"must be in [0, 180) degrees, got {self.aperture}")
 
+    def _check_response(self, table: tuple[tuple[float, float], ...]) -> None:
+        gaps = [d for d, _ in table]
+        readings = [r for _, r in table]
+        if len(table) < 2 or gaps[0] != 0.0:
+            raise SpecValueError("response", "needs at least two [distance, reading] points, "
+                                             f"the first at distance 0, got {list(table)}")
+        if any(b <= a for a, b in zip(gaps, gaps[1:])):
+            raise SpecValueError("response", f"distances must rise, got {gaps}")
+        if gaps[-1] > self.range:
+            raise SpecValueError("response", f"the last distance {gaps[-1]} is beyond the "
+                                             f"range {self.range}")
+        if any(not 0.0 <= r <= 1.0 for r in readings) or readings[-1] != 0.0:
+            raise SpecValueError("response", f"readings must be in [0, 1] and end at 0, got "
+                                             f"{readings}")
+
     @property
     def count(self) -> int:
         return len(self.angles)
+
+    def response_table(self) -> np.ndarray:
+        """``(2, n)`` distances from the rim and readings; the formula sampled if no table.
+
+        (The formula itself is what the engines use without a table; this sampling is for
+        plots and tests.)
+        """
+        if self.response is not None:
+            return np.asarray(self.response, dtype=float).T.copy()
+        d = np.linspace(0.0, self.range, 46)
+        return np.stack([d, (1.0 - d / self.range) ** self.exponent])
 
     def ray_angles(self) -> np.ndarray:
         """Ray directions relative to the heading, radians, shape (sensors, rays)."""

@@ -19,16 +19,20 @@ def ir_readings(fractions: np.ndarray, model: RobotModel) -> np.ndarray:
     Args:
         fractions: ``(..., sensors, rays)`` hit fractions of rays cast from the
             body's centre to the rim plus the IR range (1 = no hit).
-        model: the robot model (radius, range, response exponent).
+        model: the robot model (radius, range, response).
 
     Returns:
-        ``(..., sensors)``: 0 beyond the range, rising linearly (raised to the
-        model's exponent) to 1 at the rim; each sensor reads its nearest ray.
-        With ``L = radius + range`` a hit at fraction ``f`` lies
-        ``f L - radius`` from the rim, so the closeness ``1 - gap / range`` is
-        ``L (1 - f) / range``.
+        ``(..., sensors)``: each sensor reads its nearest ray. With
+        ``L = radius + range`` a hit at fraction ``f`` lies ``f L - radius``
+        from the rim; the model's response table maps that gap to the reading
+        (linear interpolation), or, without a table, the closeness
+        ``1 - gap / range = L (1 - f) / range`` raised to the model's exponent
+        is the reading: 0 beyond the range, 1 at the rim.
     """
     reach = model.radius + model.ir.range
+    if model.ir.response is not None:
+        gaps, readings = model.ir.response_table()
+        return np.interp(fractions.min(axis=-1) * reach - model.radius, gaps, readings)
     closeness = np.clip((1.0 - fractions.min(axis=-1)) * (reach / model.ir.range), 0.0, 1.0)
     if model.ir.exponent != 1.0:
         closeness = closeness**model.ir.exponent

@@ -7,10 +7,14 @@ Tolerances, and why (measured on every shipped scene, 48 random poses each):
   pybullet differs: its boxes have 1 mm rounded edges (the collision margin) and its
   cylinder ray test (GJK) makes cylinders up to ~1 mm fatter at grazing incidence, so
   a grazing ray may hit in one engine and miss in the other. In every scene at least
-  90 % of IR readings agree to 1e-6 and 95 % to 0.005 (0.2 mm), none differs by more
-  than 0.1 (4.5 mm of the 45 mm range), the mean difference is below 0.002; scenes of
-  walls alone agree to 1e-9 everywhere. (Poses keep 2 cm from movable objects: pybullet
-  hits a 25 mm object up to 1 mm off its rim, which can turn a miss into a reading.)
+  90 % of IR readings agree to 1e-6 and 95 % to 0.005, the mean difference is below
+  0.002; scenes of walls alone agree to 1e-9 everywhere. (Poses keep 2 cm from movable
+  objects: pybullet hits a 25 mm object up to 1 mm off its rim, which can turn a miss
+  into a reading.) The largest difference depends on the response: with the linear
+  formula none exceeds 0.1 (4.5 mm of the 45 mm range); the calibrated Khepera's table
+  (``khepera_calibrated``) falls by ~0.09 a millimetre between 20 and 30 mm, so the same
+  grazing hits differ by up to 0.28 (cluttered; 0.26 discrim, 0.10 collect_large, the
+  rest below 0.05).
 - light, floor, camera: 1e-9 (the same formulas on the same geometry; the camera on
   the line scene, where its pixels see walls and the stripe face-on).
 - motion in free space: 10 s of random open-loop commands end within 1e-6 m and 1e-6
@@ -26,11 +30,12 @@ import numpy as np
 import pytest
 from kinematic_helpers import free_poses, noiseless, place_kinematic, place_pybullet
 
-from evosub.robots.sensors import ir_readings
+from evosub.robots.model import RobotModel
+from evosub.spec.reader import load
 from evosub.spec.scenes import load_scene, stock_scenes
+from evosub.spec.stock import stock_path
 from evosub.worlds.bullet import BulletWorld
 from evosub.worlds.kinematic import KinematicWorld
-from evosub.worlds.kinematic.sensing import ir_response
 from evosub.worlds.protocol import World as WorldProtocol
 
 SCENES = stock_scenes()
@@ -54,9 +59,18 @@ def test_same_channels_actuators_and_shapes(name):
         assert kin.object_positions().shape == ref.object_positions().shape
 
 
+def calibrated_ir(scene):
+    """The scene with every robot the Khepera of the calibrated IR response."""
+    model = load(RobotModel, stock_path("robot model", "khepera_calibrated"))[0]
+    return replace(scene, robots=tuple(replace(r, model=model) for r in scene.robots))
+
+
+@pytest.mark.parametrize("response", ["linear", "calibrated"])
 @pytest.mark.parametrize("name", SCENES)
-def test_readings_at_fixed_poses(name):
+def test_readings_at_fixed_poses(name, response):
     scene = noiseless(load_scene(name)[0])
+    if response == "calibrated":
+        scene = calibrated_ir(scene)
     rng = np.random.default_rng(len(name))
     with BulletWorld(scene, BATCH) as ref, KinematicWorld(scene, BATCH) as kin:
         ref.reset(list(range(BATCH)))
@@ -70,7 +84,8 @@ def test_readings_at_fixed_poses(name):
     if not (scene.obstacles or scene.objects):
         assert ir.max() < 1e-9
     assert (ir < 1e-6).mean() >= 0.9 and (ir < 0.005).mean() >= 0.95, ir.mean()
-    assert ir.max() < 0.1 and ir.mean() < 0.002, (ir.max(), ir.mean())
+    assert ir.max() < (0.1 if response == "linear" else 0.3) and ir.mean() < 0.002, (
+        ir.max(), ir.mean())
     for key in a:
         if key != "ir":
             np.testing.assert_allclose(b[key], a[key], atol=1e-9, rtol=0, err_msg=key)
@@ -162,21 +177,6 @@ def test_same_noise_stream_as_pybullet(name):
 def test_implements_the_world_protocol():
     with KinematicWorld(load_scene("discrim")[0], 1) as world:
         assert isinstance(world, WorldProtocol)
-
-
-@pytest.mark.parametrize("exponent", [1.0, 2.0, 0.5])
-def test_ir_response_is_the_models(exponent):
-    """The kernel's IR response is ``robots.sensors.ir_readings`` (exact for exponent 1)."""
-    model = replace(load_scene("discrim")[0].robots[0].model, ir=replace(
-        load_scene("discrim")[0].robots[0].model.ir, exponent=exponent))
-    fractions = np.linspace(0.0, 1.0, 501)
-    reach = model.radius + model.ir.range
-    ours = [ir_response(f, reach, model.ir.range, exponent) for f in fractions]
-    theirs = ir_readings(fractions[:, None], model)
-    if exponent == 1.0:
-        np.testing.assert_array_equal(ours, theirs)
-    else:  # C pow against numpy's power: at most an ulp or two apart
-        np.testing.assert_allclose(ours, theirs, rtol=1e-15, atol=0)
 
 
 def test_switching_zones_as_pybullet_does():

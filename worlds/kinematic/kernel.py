@@ -114,7 +114,8 @@ def advance(
     move: bool, wheels: np.ndarray, pose: np.ndarray, battery: np.ndarray,
     on_charger: np.ndarray, objs: np.ndarray, grip: np.ndarray, gripi: np.ndarray,
     zone_on: np.ndarray, rng: np.ndarray, cache: np.ndarray, solids: np.ndarray, n_fixed: int,
-    robots: np.ndarray, ir_ends: np.ndarray, sensor_axes: np.ndarray, cam_angles: np.ndarray,
+    robots: np.ndarray, ir_ends: np.ndarray, ir_table: np.ndarray, sensor_axes: np.ndarray,
+    cam_angles: np.ndarray,
     cam_ends: np.ndarray, cam_bounds: np.ndarray, lights: np.ndarray, zones: np.ndarray,
     control_dt: float, substeps: int, limit: float, noise: float,
     ir: np.ndarray, light: np.ndarray, floor: np.ndarray, camera: np.ndarray,
@@ -181,7 +182,8 @@ def advance(
             skip = n_fixed + held if held >= 0 else -1
             c, s = math.cos(heading[k]), math.sin(heading[k])
             seen, touching, near_any = sense_robot(
-                sol, r0 + k, skip, heading[k], c, s, margin, k, robots, ir_ends, sensor_axes,
+                sol, r0 + k, skip, heading[k], c, s, margin, k, robots, ir_ends, ir_table,
+                sensor_axes,
                 cam_angles, cam_ends, cam_bounds, lights, grip[p, k, ARM], rows, fr, lit, p,
                 ir, light, camera, CONTACT,
             )

@@ -33,13 +33,13 @@ BX, BY, BCOS, BSIN, BHX, BHY, BH, BBRIGHT = range(8)
 CX, CY, CR, CH, CBRIGHT = range(5)
 # movable objects: (K, 3)
 OR, OH, OBRIGHT = range(3)
-# per-robot constants: (R, 22)
+# per-robot constants: (R, 25); RIRTAB: points in the IR response table (0: the formula)
 (
     RRAD, RZLO, RZHI, RSPEED, RAXIS, RLINE, RSENSZ, RDRAIN, RSLOPE, RCHARGE, RSTILL,
     RGRIP, RREACH, ROPEN, RLIFT, RBARZ, RARMT, RFINT, RCAM, RCAMRANGE, RBULB, RAPERT,
-    RIRRANGE, RIREXP,
-) = range(24)
-N_ROBOT_COLUMNS = 24
+    RIRRANGE, RIREXP, RIRTAB,
+) = range(25)
+N_ROBOT_COLUMNS = 25
 # zones: (Z, 7)
 ZX, ZY, ZEX, ZEY, ZCIRCLE, ZFLOOR, ZCHARGER = range(7)
 BRIGHT_ROBOT = ROBOT_BRIGHTNESS
@@ -60,6 +60,7 @@ class Layout:
     objects: np.ndarray
     robots: np.ndarray
     ir_ends: np.ndarray  # (R, 2, S * M) ray ends in the robot frame (x row, y row)
+    ir_table: np.ndarray  # (R, 2, T) IR response: gap from the rim, reading (padded)
     sensor_axes: np.ndarray  # (R, S, 2) cos, sin of each sensor's axis
     cam_angles: np.ndarray  # (R, Npix) pixel directions (padded)
     cam_ends: np.ndarray  # (R, 2, Npix) pixel ray ends in the robot frame (x row, y row)
@@ -110,6 +111,7 @@ class Layout:
             objects=objects_a,
             robots=robots_a,
             ir_ends=_ir_ends(models),
+            ir_table=_ir_tables(models),
             sensor_axes=np.stack(
                 [
                     np.stack([np.cos(a), np.sin(a)], -1)
@@ -175,6 +177,7 @@ def _robot_table(scene: SceneSpec, models: list[RobotModel]) -> np.ndarray:
             row[[RCAM, RCAMRANGE, RBULB]] = (1.0, c.range, c.bulb_radius)
         row[RAPERT] = max(np.cos(np.radians(m.light.aperture / 2)), 0.0)
         row[RIRRANGE], row[RIREXP] = m.ir.range, m.ir.exponent
+        row[RIRTAB] = 0 if m.ir.response is None else len(m.ir.response)
     return table
 
 
@@ -191,6 +194,16 @@ def _ir_ends(models: list[RobotModel]) -> np.ndarray:
         a = np.pad(a, ((0, 0), (0, width - a.shape[1])), mode="edge").ravel()
         out.append(np.stack([reach * np.cos(a), reach * np.sin(a)]))
     return np.ascontiguousarray(np.stack(out))
+
+
+def _ir_tables(models: list[RobotModel]) -> np.ndarray:
+    """``(R, 2, T)``: each model's response table (``IRSpec.response``), padded with its last
+    point; a model without one (the formula) has a row of zeros it never reads."""
+    tables = [np.asarray(m.ir.response, dtype=float).T if m.ir.response else np.zeros((2, 1))
+              for m in models]
+    width = max(t.shape[1] for t in tables)
+    return np.ascontiguousarray(
+        np.stack([np.pad(t, ((0, 0), (0, width - t.shape[1])), mode="edge") for t in tables]))
 
 
 def _camera_tables(scene: SceneSpec, models: list[RobotModel]) -> dict:

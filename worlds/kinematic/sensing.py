@@ -27,6 +27,7 @@ from evosub.worlds.kinematic.layout import (
     RCAM,
     RGRIP,
     RIREXP,
+    RIRTAB,
     RIRRANGE,
     RLIFT,
     ROPEN,
@@ -66,8 +67,22 @@ def first_hit(sol: np.ndarray, rows: np.ndarray, n: int, x0: float, y0: float, z
 
 
 @njit(cache=True, error_model="numpy")
-def ir_response(fraction: float, reach: float, ir_range: float, exponent: float) -> float:
-    """``robots.sensors.ir_readings`` for one sensor's nearest hit fraction."""
+def ir_response(fraction: float, radius: float, reach: float, ir_range: float, exponent: float,
+                table: np.ndarray, k: int, points: int) -> float:
+    """``robots.sensors.ir_readings`` for one sensor's nearest hit fraction.
+
+    With a response table (``points`` > 0: ``table[k]``'s gaps and readings), the
+    interpolation ``numpy.interp`` does, written out; else the formula.
+    """
+    if points > 0:
+        gap = fraction * reach - radius
+        if gap <= table[k, 0, 0]:
+            return table[k, 1, 0]
+        for j in range(1, points):
+            if gap < table[k, 0, j]:
+                slope = (table[k, 1, j] - table[k, 1, j - 1]) / (table[k, 0, j] - table[k, 0, j - 1])
+                return slope * (gap - table[k, 0, j - 1]) + table[k, 1, j - 1]
+        return table[k, 1, points - 1]
     closeness = min(max((1.0 - fraction) * (reach / ir_range), 0.0), 1.0)
     if exponent != 1.0:
         closeness = closeness**exponent
@@ -118,7 +133,7 @@ def _ir_solid(sol: np.ndarray, i: int, x: float, y: float, z: float, c: float, s
 @njit(cache=True, error_model="numpy", inline="always")
 def sense_robot(sol: np.ndarray, own: int, skip: int, heading: float, c: float, s: float,
                 margin: float, k: int,
-                robots: np.ndarray, ir_ends: np.ndarray, axes: np.ndarray,
+                robots: np.ndarray, ir_ends: np.ndarray, ir_table: np.ndarray, axes: np.ndarray,
                 cam_angles: np.ndarray, cam_ends: np.ndarray, cam_bounds: np.ndarray,
                 lights: np.ndarray, arm: float, rows: np.ndarray, fr: np.ndarray,
                 lit: np.ndarray, p: int, out_ir: np.ndarray, out_light: np.ndarray,
@@ -154,7 +169,8 @@ def sense_robot(sol: np.ndarray, own: int, skip: int, heading: float, c: float, 
         fmin = 1.0
         for m in range(rays):
             fmin = min(fmin, fr[i * rays + m])
-        out_ir[p, k, i] = ir_response(fmin, reach, robots[k, RIRRANGE], robots[k, RIREXP])
+        out_ir[p, k, i] = ir_response(fmin, r, reach, robots[k, RIRRANGE], robots[k, RIREXP],
+                                      ir_table, k, int(robots[k, RIRTAB]))
     if lights.shape[0] == 0 and not robots[k, RCAM] and not robots[k, RGRIP]:
         for i in range(out_light.shape[2]):
             out_light[p, k, i] = 0.0

@@ -140,7 +140,7 @@ class KinematicWorld(SceneWorld):
         advance(
             move, self._wheels, self._pose, self._battery, self._on_charger, self._objects,
             self._grip, self._gripi, self._zone_enabled, self._rng, self._cache,
-            lay.solids, len(lay.boxes) + len(lay.cylinders), lay.robots, lay.ir_ends,
+            lay.solids, len(lay.boxes) + len(lay.cylinders), lay.robots, lay.ir_ends, lay.ir_table,
             lay.sensor_axes,
             lay.cam_angles, lay.cam_ends, lay.cam_bounds, lay.lights, lay.zones,
             self.scene.control_dt, lay.substeps, lay.step_limit, self.scene.noise,
