@@ -27,8 +27,8 @@ from evosub.worlds.kinematic.layout import (
     RCAM,
     RGRIP,
     RIREXP,
-    RIRTAB,
     RIRRANGE,
+    RIRTAB,
     RLIFT,
     ROPEN,
     RRAD,
@@ -80,7 +80,8 @@ def ir_response(fraction: float, radius: float, reach: float, ir_range: float, e
             return table[k, 1, 0]
         for j in range(1, points):
             if gap < table[k, 0, j]:
-                slope = (table[k, 1, j] - table[k, 1, j - 1]) / (table[k, 0, j] - table[k, 0, j - 1])
+                rise = table[k, 1, j] - table[k, 1, j - 1]
+                slope = rise / (table[k, 0, j] - table[k, 0, j - 1])
                 return slope * (gap - table[k, 0, j - 1]) + table[k, 1, j - 1]
         return table[k, 1, points - 1]
     closeness = min(max((1.0 - fraction) * (reach / ir_range), 0.0), 1.0)
