@@ -158,6 +158,9 @@ def _parser() -> argparse.ArgumentParser:
     from evosub.commands.runs import add_commands
 
     add_commands(sub)  # evolve, resume, plot
+    from evosub.commands.assess import add_command as add_assess
+
+    add_assess(sub)
 
     p = sub.add_parser("validate", help="check an experiment, scene or robot model file")
     p.add_argument("file", help="a YAML file, or a stock experiment, scene or robot name")

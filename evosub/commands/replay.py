@@ -30,10 +30,10 @@ from evosub.plots.trajectory import (
     write_gif,
 )
 from evosub.spec.experiment import Experiment
+from evosub.worlds.behaviour import Behaviour, BehaviourMeter
 from evosub.worlds.episode import single_trial
 from evosub.worlds.recorder import EpisodeRecorder
 from evosub.worlds.scene import SceneSpec
-from evosub.worlds.tasks import arena_bounds
 
 logger = logging.getLogger("evosub")
 
@@ -121,6 +121,14 @@ class StateTrace:
 
 @dataclass(frozen=True)
 class ReplaySummary:
+    """What ``evosub replay`` reports about its episode.
+
+    ``charger_visits``, ``grasps`` and ``objects_outside`` are the behaviour meter's
+    (:mod:`evosub.worlds.behaviour`), copied out for callers that read them by name;
+    ``objects_outside`` counts grasped objects released outside the arena, as the collect
+    task's bonus does.
+    """
+
     files: list[Path]
     steps: int
     seconds: float
@@ -133,6 +141,7 @@ class ReplaySummary:
     objects_outside: int = 0
     trials: tuple[dict, ...] = ()  # per trial: reward zone, steps on it, ended on it
     objects: bool = False  # the world has objects to collect
+    behaviour: Behaviour | None = None  # the meter's result, one entry
 
     def lines(self, name: str) -> list[str]:
         """What ``evosub replay`` prints about the episode."""
@@ -143,9 +152,8 @@ class ReplaySummary:
             f"step(s) empty, {self.collisions} step(s) touching",
             f"  wheels held by: {share}",
         ]
-        if self.objects:
-            out.append(f"  {self.grasps} grasp(s), {self.objects_outside} object(s) outside "
-                       "the arena")
+        if self.behaviour is not None:
+            out += self.behaviour.lines(0)
         for t in self.trials:
             out.append(f"  trial {t['trial'] + 1}: reward {t['reward'] or '-'}, {t['on_reward']} "
                        f"of {t['steps']} steps on it, ended {'on' if t['ended_on'] else 'off'} it"
@@ -179,17 +187,19 @@ def replay(
     seed = experiment.spec.episode.seed if seed is None else seed
     reward_zones = plan.reward.zones if plan.reward is not None else ()
     now = {"trial": "0", "reward": ""}
-
-    def on_trial(trial: int, side: np.ndarray) -> None:
-        now["trial"] = str(trial)
-        now["reward"] = reward_zones[int(side[0])] if reward_zones else ""
-
     scene = experiment.world
     if not isinstance(scene, SceneSpec):
         raise TypeError("replay records a robot in a scene; the cart-pole has none")
     with experiment.make_world(batch=1, engine=engine or REPLAY_ENGINE) as world:
         ctl = controller if controller is not None else experiment.make_controller()
         dt = scene.control_dt
+        meter = BehaviourMeter(scene, 1, steps=steps)
+        meter_trial, meter_step = meter.hooks(world)
+
+        def on_trial(trial: int, side: np.ndarray) -> None:
+            now["trial"] = str(trial)
+            now["reward"] = reward_zones[int(side[0])] if reward_zones else ""
+            meter_trial(trial, side)
         frames_every = max(1, int(round(0.3 / dt))) if gif else 0
         renderer = None
         if not hasattr(world, "client_ids"):  # an engine without a renderer: matplotlib
@@ -213,17 +223,13 @@ def replay(
                 {f"activation.{n}": f"{a:.4f}" for n, a in zip(ctl.names, ctl.info.activations[0])}
             )
             recorder.record(obs, {r: c[:, None] for r, c in commands.items()}, labels)
+            meter_step(t, obs, commands)
             if states is not None:
                 states.record(obs)
 
         run_episode(world, ctl, [seed], plan=plan, epochs=[epoch], on_step=record,
                     trace=activations, on_trial=on_trial)
-        grasps = int(recorder.column("grasped").sum()) if scene.objects else 0
-        outside = 0
-        if scene.objects:
-            x0, y0, x1, y1 = arena_bounds(scene.arena.segments())
-            x, y = world.object_positions()[0, :, 0], world.object_positions()[0, :, 1]
-            outside = int(np.sum((x < x0) | (x > x1) | (y < y0) | (y > y1)))
+        behaviour = meter.result()
         files = [write_text(folder / "episode.csv", recorder.csv_text())]
         path = recorder.path()
         wheel_winners = recorder.labels["winner.wheels"]
@@ -252,8 +258,6 @@ def replay(
         if states is not None:
             files += states.write(folder, dt, f"{experiment.spec.name}, seed {seed}")
     battery = recorder.column("battery").astype(float)
-    on_charger = np.array([z == "charger" for z in recorder.column("zone")])
-    visits = int(np.sum(on_charger[1:] & ~on_charger[:-1]) + on_charger[0])
     counts = {n: wheel_winners.count(n) / len(wheel_winners) for n in (*ctl.names, "")}
     return ReplaySummary(
         files=files,
@@ -262,12 +266,13 @@ def replay(
         collisions=int(recorder.column("collision").astype(int).sum()),
         battery_min=float(battery.min()),
         battery_empty_steps=int(np.sum(battery <= 0.0)),
-        charger_visits=visits,
+        charger_visits=int(behaviour.charger_visits[0]),
         share={k: v for k, v in counts.items() if v > 0},
-        grasps=grasps,
-        objects_outside=outside,
+        grasps=int(behaviour.grasps[0]),
+        objects_outside=int(behaviour.objects_outside[0]),
         trials=trials,
         objects=bool(scene.objects),
+        behaviour=behaviour,
     )
 
 

@@ -25,6 +25,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from evosub.run.setup import EvalSetup, episode_seed, install
+from evosub.worlds.behaviour import Behaviour, BehaviourMeter
 from evosub.worlds.engines import make_world
 from evosub.worlds.episode import Policy, SignalActuators, play
 from evosub.worlds.protocol import World
@@ -112,13 +113,38 @@ class ChunkEvaluator:
                 self.close()  # the world may be in any state: rebuild it
         return out, errors
 
-    def _episodes(self, genes: np.ndarray, seeds: list, epochs: list[int]) -> np.ndarray:
+    def _episodes(
+        self, genes: np.ndarray, seeds: list, epochs: list[int],
+        meter: BehaviourMeter | None = None,
+    ) -> np.ndarray:
         world, ctl = self._ensure(len(seeds))
         install(ctl, self.setup.gmap, genes)
         task = self.task()
         task.reset(len(seeds), self._bounds)
-        play(world, self.policy(ctl), seeds, self.setup.plan, epochs=epochs, task=task)
+        on_trial, on_step = meter.hooks(world, task.done) if meter is not None else (None, None)
+        play(world, self.policy(ctl), seeds, self.setup.plan, epochs=epochs, task=task,
+             on_trial=on_trial, on_step=on_step)
         return task.fitness()
+
+    def assess(
+        self, genes: np.ndarray, seeds: list, epochs: list[int]
+    ) -> tuple[np.ndarray, Behaviour | None]:
+        """Fitness ``(n,)`` and behaviour of episode ``k`` = genome row ``k``, seed ``seeds[k]``,
+        epoch ``epochs[k]`` — all in one world batch of ``n`` entries (``setup.batch`` is not
+        used), scored exactly as evolution scores them. The behaviour is measured by a
+        :class:`~evosub.worlds.behaviour.BehaviourMeter` fed from the same episodes (``None``
+        for a world that is not a scene: the cart-pole has no arena). Errors are raised."""
+        world = self.setup.world
+        n = len(seeds)
+        meter = BehaviourMeter(world, n, steps=self.setup.plan.steps) if isinstance(
+            world, SceneSpec) else None
+        try:
+            fitness = self._episodes(np.asarray(genes, dtype=np.float64), list(seeds),
+                                     list(epochs), meter)
+        except Exception:
+            self.close()  # the world may be in any state: rebuild it
+            raise
+        return fitness, meter.result() if meter is not None else None
 
     def evaluate(self, chunk: Chunk) -> ChunkResult:
         """Raw fitness ``(n, rows)`` of a chunk (rows = trials × epochs); idempotent."""

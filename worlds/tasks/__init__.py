@@ -17,7 +17,12 @@ import numpy as np
 from evosub.registry import Registry, UnknownNameError
 from evosub.worlds.tasks.balance import BalanceTask, SinglePoleTask
 from evosub.worlds.tasks.base import Bounds, Task, TaskError
-from evosub.worlds.tasks.phi import CollectTask, PhiTask, phi_ceiling_without_recharge
+from evosub.worlds.tasks.phi import (
+    CollectTask,
+    ObjectLedger,
+    PhiTask,
+    phi_ceiling_without_recharge,
+)
 from evosub.worlds.tasks.reward import RewardEndTask, RewardTimeTask
 
 __all__ = [
@@ -25,6 +30,7 @@ __all__ = [
     "BalanceTask",
     "Bounds",
     "CollectTask",
+    "ObjectLedger",
     "PhiTask",
     "RewardEndTask",
     "RewardTimeTask",

@@ -22,6 +22,50 @@ import numpy as np
 from evosub.worlds.tasks.base import Bounds, Task, TaskError
 
 
+class ObjectLedger:
+    """Which objects a robot has held, and which of those it let lie outside the arena.
+
+    What the collect task's bonuses count, kept apart from the task so that the behaviour
+    meter (:mod:`evosub.worlds.behaviour`) counts exactly what the fitness paid for, from the
+    same rule: an object is *held* once the world's ``holding`` event has named it, and *out*
+    once it lies outside ``bounds`` (the wall box) while not held after having been held — so
+    an object pushed or seen outside without a grasp earns nothing, and each counts once.
+
+    Attributes:
+        held: ``(P, K)`` objects held at some step so far.
+        out: ``(P, K)`` held objects that later lay outside the arena unheld.
+    """
+
+    def __init__(self, batch: int, bounds: Bounds) -> None:
+        self.bounds = bounds
+        self.held = np.zeros((batch, 0), dtype=bool)
+        self.out = np.zeros((batch, 0), dtype=bool)
+
+    def update(
+        self, holding: np.ndarray, objects: np.ndarray, active: np.ndarray | None = None
+    ) -> None:
+        """One step: ``holding`` ``(P,)`` (index of the object held, −1 none), ``objects``
+        ``(P, K, 3)``; only the entries of the boolean mask ``active`` (default all) change."""
+        p, k = objects.shape[:2]
+        if self.held.shape != (p, k):
+            self.held = np.zeros((p, k), dtype=bool)
+            self.out = np.zeros((p, k), dtype=bool)
+        holding = np.asarray(holding).astype(np.int64)
+        now = np.zeros((p, k), dtype=bool)
+        rows = np.flatnonzero(holding >= 0)
+        now[rows, holding[rows]] = True
+        x0, y0, x1, y1 = self.bounds
+        x, y = objects[..., 0], objects[..., 1]
+        outside = (x < x0) | (x > x1) | (y < y0) | (y > y1)
+        if active is None:
+            self.held |= now
+            self.out |= outside & self.held & ~now
+        else:
+            keep = np.asarray(active, dtype=bool)[:, None]
+            self.held |= now & keep
+            self.out |= outside & self.held & ~now & keep
+
+
 @dataclass
 class PhiTask(Task):
     """Seed 003's navigation fitness Φ (eq. 1.1), accumulated per action.
@@ -109,17 +153,13 @@ class CollectTask(PhiTask):
         super().__post_init__()
         if self.settle < 0:
             raise TaskError(f"settle must be >= 0, got {self.settle}")
-        self._held = np.zeros((0, 0), dtype=bool)
-        self._out = np.zeros((0, 0), dtype=bool)
-        self._bounds: Bounds = (-np.inf, -np.inf, np.inf, np.inf)
+        self._ledger = ObjectLedger(0, (-np.inf, -np.inf, np.inf, np.inf))
 
     def reset(self, batch: int, bounds: Bounds | None = None) -> None:
         super().reset(batch)
         if bounds is None:
             raise TaskError("the collect task needs the arena's bounds")
-        self._bounds = bounds
-        self._held = np.zeros((batch, 0), dtype=bool)
-        self._out = np.zeros((batch, 0), dtype=bool)
+        self._ledger = ObjectLedger(batch, bounds)
 
     def step(
         self,
@@ -131,25 +171,14 @@ class CollectTask(PhiTask):
         super().step(obs, commands, events)
         if objects is None:
             raise TaskError("the collect task needs the object positions every step")
-        p, k = objects.shape[:2]
-        if self._held.shape != (p, k):
-            self._held = np.zeros((p, k), dtype=bool)
-            self._out = np.zeros((p, k), dtype=bool)
-        holding = np.asarray(events["holding"]).astype(np.int64)
-        now = np.zeros((p, k), dtype=bool)
-        rows = np.flatnonzero(holding >= 0)
-        now[rows, holding[rows]] = True
-        self._held |= now
-        x0, y0, x1, y1 = self._bounds
-        x, y = objects[..., 0], objects[..., 1]
-        outside = (x < x0) | (x > x1) | (y < y0) | (y > y1)
-        self._out |= outside & self._held & ~now
+        self._ledger.update(events["holding"], objects)
 
     def done(self) -> np.ndarray:
         return self._dead > self.settle
 
     def fitness(self) -> np.ndarray:
-        bonus = self.grasp_bonus * self._held.sum(axis=1) + self.release_bonus * self._out.sum(
+        ledger = self._ledger
+        bonus = self.grasp_bonus * ledger.held.sum(axis=1) + self.release_bonus * ledger.out.sum(
             axis=1
         )
         if bonus.shape != self._sum.shape:  # no step taken yet
