@@ -6,7 +6,7 @@ engine (:class:`~evosub.worlds.bullet.BulletWorld`) for scenes, and the numpy ca
 from a spec; reading a scene *file* is the spec layer's job (``evosub.load_world``).
 
 The names below are imported on first use, so that the numpy-only parts of this package
-(``zones``, ``tasks``, ``pole``, ``episode``) load without pybullet.
+(``zones``, ``tasks``, ``pole``, ``episode``, ``behaviour``) load without pybullet.
 """
 
 from __future__ import annotations

@@ -17,7 +17,8 @@ parks on the charger and spins in place scores, yet never explores. So ``evosub 
 :class:`BehaviourMeter` is batched like the world: it is fed once per control step with the
 whole batch — poses ``(P, robots, 3)``, readings ``{channel: (P, robots, width)}``, events
 ``{name: (P, robots)}`` — and updates every entry with numpy over the batch axis. It measures
-robot 0, the robot the controller drives (:func:`evosub.worlds.episode.robot_view`).
+robot 0, the robot the controller drives (:func:`evosub.worlds.episode.robot_view`). Like the
+tasks it needs numpy only, so it could measure a real robot's log as well.
 """
 
 from __future__ import annotations

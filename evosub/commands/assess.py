@@ -31,6 +31,7 @@ from evosub.run.evaluate import ChunkEvaluator
 from evosub.run.folder import RunError
 from evosub.worlds.behaviour import CELL, FULL_CHARGE, Behaviour
 from evosub.worlds.engines import ENGINES, unknown_engine
+from evosub.worlds.scene import SceneSpec
 
 ASSESS_EPISODES = 20
 FIRST_SEED = 1000
@@ -84,10 +85,7 @@ class Assessment:
                f"{self.evolved_fitness:.4f}) on {len(self.seeds)} fresh episode(s), seeds "
                f"{first}..{last}, {self.engine}: {self.task} {fit['mean']:.4f} ± "
                f"{fit['sd']:.4f} ({self.steps} steps at most)"]
-        if self.behaviour is not None and self.behaviour.cells_total:
-            out.append(f"  coverage: share of the {self.behaviour.cells_total} cells of "
-                       f"{CELL:g} m; full: recharges to {FULL_CHARGE:g}; on_chg: share of "
-                       "the episode on the charger")
+        out += [f"  {entry}" for entry in self._legend(cols)]
         widths = {k: max(len(_HEADERS.get(k, k)), 8) for k in cols}
         out.append(f"{'episode':>7} {'seed':>6} {'epoch':>5} "
                    + " ".join(f"{_HEADERS.get(k, k):>{widths[k]}}" for k in cols))
@@ -95,9 +93,23 @@ class Assessment:
             cells = " ".join(f"{_cell(k, v[i]):>{widths[k]}}" for k, v in cols.items())
             out.append(f"{i:>7} {seed:>6} {epoch:>5} {cells}")
         for stat in ("mean", "sd"):
-            cells = " ".join(f"{_cell(k, s[stat], mean=True):>{widths[k]}}"
+            cells = " ".join(f"{_cell(k, s[stat], stat=stat):>{widths[k]}}"
                              for k, s in self.summary().items())
             out.append(f"{stat:>7} {'':>6} {'':>5} {cells}")
+        return out
+
+    def _legend(self, cols: dict[str, np.ndarray]) -> list[str]:
+        """What the short column names of this scene's metrics mean."""
+        out = []
+        if "coverage" in cols and self.behaviour is not None:
+            out.append(f"coverage: share of the {self.behaviour.cells_total} cells of {CELL:g} m")
+        if "full_recharges" in cols:
+            out.append(f"full: recharges to {FULL_CHARGE:g}; on_chg: share of the episode on "
+                       "the charger")
+        if "laps" in cols:
+            out.append("laps: whole laps either way; winding: net turns, + counter-clockwise")
+        if "grasps" in cols:
+            out.append("grasped: objects held; outside: of those, released outside the arena")
         return out
 
     def as_dict(self) -> dict[str, Any]:
@@ -120,10 +132,12 @@ class Assessment:
         return out
 
 
-def _cell(key: str, value: Any, mean: bool = False) -> str:
-    if key in _FORMATS:
-        return format(float(value), _FORMATS[key])
-    return f"{float(value):.2f}" if mean else str(int(value))
+def _cell(key: str, value: Any, stat: str | None = None) -> str:
+    """One table cell: an episode's value (counts as integers), or a column's mean or sd."""
+    form = _FORMATS.get(key)
+    if form is None:
+        return f"{float(value):.2f}" if stat else str(int(value))
+    return format(float(value), form.lstrip("+") if stat == "sd" else form)
 
 
 def _check(folder: Path, episodes: int, engine: str, first_seed: int) -> None:
@@ -165,7 +179,7 @@ def assess_run(
         experiment=str(record.get("experiment", champion.experiment.spec.name)),
         stage=str(record.get("stage", champion.stage)),
         task=setup.task.name,
-        engine=engine,
+        engine=engine if isinstance(setup.world, SceneSpec) else "its own numpy world",
         steps=setup.plan.steps,
         evolved_fitness=float(record["fitness"]),
         seeds=seeds,

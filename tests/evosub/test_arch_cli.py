@@ -24,6 +24,8 @@ def test_replay_writes_csv_with_winners_trajectory_activity_and_gif(tmp_path, ca
     )
     printed = capsys.readouterr().out
     assert "wheels held by" in printed
+    # the behaviour meter's lines (worlds/behaviour.py)
+    assert "cells of 0.1 m" in printed and "full recharge(s) in " in printed
     for name in ("episode.csv", "trajectory.png", "activity.png", "episode.gif"):
         assert (out / name).stat().st_size > 0 and str(out / name) in printed
     rows = list(csv.DictReader((out / "episode.csv").open()))
