@@ -200,6 +200,7 @@ def replay(
             now["trial"] = str(trial)
             now["reward"] = reward_zones[int(side[0])] if reward_zones else ""
             meter_trial(trial, side)
+
         frames_every = max(1, int(round(0.3 / dt))) if gif else 0
         renderer = None
         if not hasattr(world, "client_ids"):  # an engine without a renderer: matplotlib
