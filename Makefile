@@ -34,6 +34,7 @@ bench: install
 	$(BIN)/python benchmarks/bench.py
 	$(BIN)/python benchmarks/kinematic.py
 	$(BIN)/python benchmarks/evolve_engines.py recharge esp_avoid ctrnn_line
+	$(BIN)/python benchmarks/workers.py recharge ctrnn_tmaze
 
 reference: install
 	$(BIN)/python -m pytest -q -m slow tests/reference -s

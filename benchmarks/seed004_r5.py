@@ -95,7 +95,8 @@ def plot(runs: list[list[dict]], path: Path) -> None:
     ax.set_xlabel("generation")
     ax.set_ylabel("fitness")
     ax.set_ylim(0, 1)
-    ax.set_title("R5: CTRNN on the line (ctrnn_line.yaml), kinematic engine; cf. the paper's fig. 5")
+    ax.set_title("R5: CTRNN on the line (ctrnn_line.yaml), kinematic engine; cf. the "
+                 "paper's fig. 5")
     ax.legend(fontsize=8, loc="upper left")
     fig.tight_layout()
     fig.savefig(path, dpi=120)
