@@ -9,6 +9,8 @@ import subprocess
 import sys
 import time
 
+import pytest
+
 EVOSUB = [sys.executable, "-m", "evosub.cli"]
 
 
@@ -45,8 +47,17 @@ def test_ctrl_c_stops_the_run_with_one_line_and_a_resume_hint(tmp_path):
     deadline = time.monotonic() + 90
     while not (out / "metrics.csv").exists() and time.monotonic() < deadline:
         time.sleep(0.2)
+    started = (out / "metrics.csv").exists()
     os.killpg(proc.pid, signal.SIGINT)  # as a terminal's Ctrl-C: the parent and its workers
-    _, err = proc.communicate(timeout=60)
+    try:
+        _, err = proc.communicate(timeout=60)
+    except subprocess.TimeoutExpired:  # say what was left running, then clean up
+        alive = subprocess.run(["ps", "-o", "pid,stat,etime,args", "-g", str(proc.pid)],
+                               capture_output=True, text=True).stdout
+        os.killpg(proc.pid, signal.SIGKILL)
+        _, err = proc.communicate()
+        pytest.fail(f"still running 60 s after Ctrl-C (a generation had finished before it: "
+                    f"{started}); processes of the group:\n{alive}\nstderr:\n{err}")
     assert proc.returncode == 130
     assert err.count("\n") == 1 and "Traceback" not in err, err
     assert err.startswith("interrupted after generation ")
