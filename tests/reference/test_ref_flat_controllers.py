@@ -1,16 +1,18 @@
 """R3, R5, R6 (DESIGN §5): flat controllers evolved from their experiment files.
 
 Slow: run by ``make reference``, never by ``make test``. R3 runs its full budget (3 runs of 50
-generations, a few minutes). R5 and R6 default to the budgets that fitted one session (R5: 3 runs
-× 40 of 100 generations, ~1.5 h; R6: 1 run × 10 of 200 generations, ~30 min); set
+generations, a few minutes), and R5 too (10 runs × 100 generations on the kinematic engine:
+about 1.5 h here). R6 defaults to a budget that fits a session (1 run × 10 of 200 generations); set
 ``EVOSUB_R5_RUNS``/``EVOSUB_R5_GENERATIONS`` and ``EVOSUB_R6_RUNS``/``EVOSUB_R6_GENERATIONS`` to
-run more (the seed's: 10 × 100 and 10 × 200 — a day or two here). Each run goes to
-``runs/reference/<experiment>-seed<S>/``; the report (best and mean per generation, wall time,
-the champion re-scored on fresh epochs) is printed, and the assertions are the seeds' results:
+run more or fewer (R6 at the seed's 10 × 200: about 4–5 h of CPU here, from its first
+generations). Each run goes to ``runs/reference/<experiment>-seed<S>/``; the report (best and
+mean per generation, wall time, the champion re-scored on fresh epochs) is printed, and the
+assertions are the seeds' results:
 
 - R3 (seed 003 §1.3): best Φ 0.23 ± 0.09 — every run's best at least 0.14;
-- R5 (seed 004 §3): "stable high fitness" — the champion scores at least 0.5 on fresh epochs
-  (a robot that finds the reward on both sides every time scores about 0.8);
+- R5 (seed 004 §3): the evolved robot remembers where the reward was (fig. 6) — at least half
+  of the champions score on epochs starting on either side ("memory", not a "clock": the rule
+  of ``benchmarks/seed004_r5.py``);
 - R6 (seed 004 §4): 6 of 10 runs reach 20 of 20 — at least 60 % of the runs.
 """
 
@@ -22,6 +24,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from script_loader import load_script
 
 from evosub.commands.runs import prepare_experiment
 from evosub.run.champion import load_champion
@@ -33,6 +36,7 @@ pytestmark = pytest.mark.slow
 ROOT = Path(os.environ.get("EVOSUB_REFERENCE_DIR", "runs/reference"))
 WORKERS = int(os.environ.get("EVOSUB_WORKERS", "2"))
 FRESH = list(range(1000, 1020))  # episode seeds never used by evolution
+R5 = load_script("benchmarks/seed004_r5.py")  # memory or clock: the report's own rule
 
 
 def _budget(name: str, runs: int, generations: int) -> tuple[int, int]:
@@ -73,14 +77,19 @@ def test_r3_plastic_network_reaches_the_seeds_corridor_fitness():
 
 
 def test_r5_ctrnn_on_a_line_remembers_the_reward():
-    runs, generations = _budget("R5", 3, 40)
-    scores = []
+    runs, generations = _budget("R5", 10, 100)
+    scores, verdicts = [], []
     for seed in range(runs):
         _, fresh = _run("ctrnn_line", seed, generations)
         scores.append(fresh.mean())
+        left, right = R5.side_scores(ROOT / f"ctrnn_line-seed{seed}", 10, "pybullet")
+        verdicts.append(R5.verdict(left.mean(), right.mean()))
+        print(f"  left-first {left.mean():.3f}, right-first {right.mean():.3f}: {verdicts[-1]}")
     print(f"\nR5: champions on fresh epochs {np.round(scores, 3).tolist()} "
-          f"({runs} runs × {generations} generations)")
-    assert np.mean(scores) >= 0.5
+          f"({runs} runs × {generations} generations); "
+          + ", ".join(f"{verdicts.count(k)} {k}" for k in ("memory", "clock", "neither")))
+    # the paper's evolved robot remembers where the reward was (fig. 6); most champions must
+    assert verdicts.count("memory") >= 0.5 * runs
 
 
 def test_r6_ctrnn_t_maze_reaches_twenty():
