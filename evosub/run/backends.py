@@ -88,6 +88,10 @@ def _worker_main(conn: Connection) -> None:
         conn.close()
 
 
+POLL_SECONDS = 0.1
+"""How often a parent waiting for a worker checks for Ctrl-C."""
+
+
 class ProcessPoolBackend:
     """``workers`` processes, each with its own world; chunk ``k`` goes to worker ``k``.
 
@@ -112,8 +116,14 @@ class ProcessPoolBackend:
             self._procs.append(proc)
 
     def _receive(self, k: int) -> Any:
+        conn = self._conns[k]
         try:
-            status, payload = self._conns[k].recv()
+            # Wait in Python, not in one blocking read: Ctrl-C may be delivered to any of this
+            # process's threads (numpy's BLAS pool has several), and a main thread blocked in
+            # read() would only see it when the worker answered — minutes into a long chunk.
+            while not conn.poll(POLL_SECONDS):
+                pass
+            status, payload = conn.recv()
         except (EOFError, OSError):
             code = self._procs[k].exitcode
             raise RuntimeError(f"evaluation worker {k} died (exit code {code})") from None
@@ -129,12 +139,27 @@ class ProcessPoolBackend:
 
     def map(self, chunks: list[Chunk]) -> list[ChunkResult]:
         results: list[ChunkResult] = []
-        for start in range(0, len(chunks), self.workers):
-            group = chunks[start : start + self.workers]
-            for k, chunk in enumerate(group):
-                self._conns[k].send(("eval", chunk))
-            results += [self._receive(k) for k in range(len(group))]
+        try:
+            for start in range(0, len(chunks), self.workers):
+                group = chunks[start : start + self.workers]
+                for k, chunk in enumerate(group):
+                    self._conns[k].send(("eval", chunk))
+                results += [self._receive(k) for k in range(len(group))]
+        except KeyboardInterrupt:
+            self._stop_now()  # the chunks in flight are not wanted: do not wait for them
+            raise
         return results
+
+    def _stop_now(self) -> None:
+        """Terminate every worker at once (an interrupted generation is not checkpointed)."""
+        for proc in self._procs:
+            if proc.is_alive():
+                proc.terminate()
+        for proc in self._procs:
+            proc.join(timeout=5)
+        for conn in self._conns:
+            conn.close()
+        self._conns, self._procs = [], []
 
     def close(self) -> None:
         for conn in self._conns:

@@ -49,8 +49,13 @@ def test_ctrl_c_stops_the_run_with_one_line_and_a_resume_hint(tmp_path):
         time.sleep(0.2)
     started = (out / "metrics.csv").exists()
     os.killpg(proc.pid, signal.SIGINT)  # as a terminal's Ctrl-C: the parent and its workers
+    sent = time.monotonic()
     try:
         _, err = proc.communicate(timeout=60)
+        # promptly, even with a worker deep in a long chunk: the parent stops it, not waits
+        # for it (a parent blocked in a pipe read once took minutes: the signal had gone to
+        # another of its threads)
+        assert time.monotonic() - sent < 20
     except subprocess.TimeoutExpired:  # say what was left running, then clean up
         alive = subprocess.run(["ps", "-o", "pid,stat,etime,args", "-g", str(proc.pid)],
                                capture_output=True, text=True).stdout

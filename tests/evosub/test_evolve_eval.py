@@ -3,14 +3,19 @@
 from __future__ import annotations
 
 import logging
+import signal
+import threading
+import time
 from dataclasses import replace
 
 import numpy as np
 import pytest
 
 from evosub.commands.episode import run_episode
+from evosub.commands.runs import prepare_experiment
 from evosub.run.backends import InProcessBackend, ProcessPoolBackend
 from evosub.run.evaluate import Chunk, ChunkEvaluator, Evaluator
+from evosub.run.optimisers import make_optimiser
 from evosub.run.setup import EvalSetup, episode_seed, install, stage_setup
 from evosub.spec.experiment import load_experiment
 from evosub.worlds.bullet import BulletWorld
@@ -114,3 +119,36 @@ def test_a_failing_evaluation_scores_nan_and_is_logged(recharge_setup, caplog):
         evaluator.close()
     assert np.isnan(raw).all()
     assert "an evaluation failed" in caplog.text and "holding" in caplog.text
+
+
+def test_ctrl_c_reaching_another_thread_stops_a_busy_pool_at_once():
+    """A process-directed SIGINT lands on any thread; the parent must not sit in a pipe read.
+
+    The signal is sent to a helper thread while the main thread waits for a worker deep in a
+    long chunk (80 × 3 recharge episodes in pybullet, ~20 s): the wait must end in
+    KeyboardInterrupt within a second or two, and the worker must be gone.
+    """
+    experiment = prepare_experiment("recharge", ["episode.engine=pybullet"])
+    setup = stage_setup(experiment, 0)
+    genes = make_optimiser(experiment, setup.gmap, 0, None).ask()
+    backend = ProcessPoolBackend(1)
+    procs = list(backend._procs)
+    backend.configure(setup)
+    sent: list[float] = []
+
+    def interrupt() -> None:
+        time.sleep(2.0)
+        sent.append(time.monotonic())
+        signal.pthread_kill(threading.get_ident(), signal.SIGINT)  # this thread, not main
+
+    helper = threading.Thread(target=interrupt)
+    helper.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            backend.map([Chunk(0, np.arange(len(genes)), genes)])
+        stopped = time.monotonic()
+    finally:
+        helper.join()
+        backend.close()
+    assert stopped - sent[0] < 5.0
+    assert not any(p.is_alive() for p in procs)
