@@ -37,12 +37,23 @@ def test_version_abbreviations_and_worker_counts():
     assert zero.returncode == 2 and "--workers: expected an integer >= 1, got 0" in zero.stderr
 
 
+def terminal_sigint() -> None:
+    """In the child, before exec: SIGINT as a terminal leaves it — handled, not blocked.
+
+    A child inherits its parent's ignored signals and signal mask; the test runner's worker
+    process is not a shell, and twice in full runs the evolve process never saw the signal.
+    """
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def test_ctrl_c_stops_the_run_with_one_line_and_a_resume_hint(tmp_path):
     out = tmp_path / "run"
     proc = subprocess.Popen(
         [*EVOSUB, "evolve", "esp_double_pole", "--out", str(out), "--workers", "2",
          "--generations", "60", "-q"],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True,
+        preexec_fn=terminal_sigint,
     )
     deadline = time.monotonic() + 90
     while not (out / "metrics.csv").exists() and time.monotonic() < deadline:

@@ -137,10 +137,12 @@ def test_ctrl_c_reaching_another_thread_stops_a_busy_pool_at_once():
     sent: list[float] = []
 
     def interrupt() -> None:
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})  # as a terminal leaves it
         time.sleep(2.0)
         sent.append(time.monotonic())
         signal.pthread_kill(threading.get_ident(), signal.SIGINT)  # this thread, not main
 
+    handler = signal.signal(signal.SIGINT, signal.default_int_handler)
     helper = threading.Thread(target=interrupt)
     helper.start()
     try:
@@ -150,5 +152,6 @@ def test_ctrl_c_reaching_another_thread_stops_a_busy_pool_at_once():
     finally:
         helper.join()
         backend.close()
+        signal.signal(signal.SIGINT, handler)
     assert stopped - sent[0] < 5.0
     assert not any(p.is_alive() for p in procs)
