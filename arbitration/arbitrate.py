@@ -16,6 +16,8 @@ Semantics, for one batch entry (everything below is vectorised over the batch ax
 5. For each resource the winner is the unsuppressed active module driving it with the
    highest activation, ties to the lower index; ``-1`` when there is none (the resource
    then takes its default).
+6. A *locked* module (an exclusive latch holds it: recharge on the charger until full) is
+   never suppressed and wins every resource it drives, before any unlocked module.
 
 Consequences worth knowing: with mutual inhibition between two candidates, the stronger
 wins; a module inhibited from outside its cycle is suppressed whatever its activation; a
@@ -90,6 +92,7 @@ def arbitrate_details(
     links: np.ndarray | None,
     drives: np.ndarray,
     threshold: float = ACTIVE_THRESHOLD,
+    locked: np.ndarray | None = None,
 ) -> Arbitration:
     """Apply the rule of the module docstring; see :func:`arbitrate`."""
     act = np.asarray(activations, dtype=float)
@@ -104,6 +107,10 @@ def arbitrate_details(
     active = finite & (np.where(finite, act, 0.0) > threshold)
     score = np.where(active, act, -np.inf)
     edges = lk & active[:, :, None] & active[:, None, :] & ~np.eye(m, dtype=bool)[None]
+    if locked is not None:
+        lock = np.asarray(locked, dtype=bool) & active
+        edges = edges & ~lock[:, None, :]
+        score = np.where(lock, 2.0, score)  # above every activation level (at most 1)
     reach = transitive_closure(edges)
     same = reach & np.swapaxes(reach, 1, 2)
     effective = edges & (~same | outranks(score))
@@ -120,6 +127,7 @@ def arbitrate(
     links: np.ndarray | None,
     drives: np.ndarray,
     threshold: float = ACTIVE_THRESHOLD,
+    locked: np.ndarray | None = None,
 ) -> np.ndarray:
     """Winners per resource for a batch.
 
@@ -129,8 +137,9 @@ def arbitrate(
             ``None`` for no links.
         drives: ``(M, R)`` bool, module m drives resource r.
         threshold: Activity threshold (active when strictly above).
+        locked: ``(P, M)`` bool, modules an exclusive latch holds (rule 6); ``None``: none.
 
     Returns:
         ``(P, R)`` int64 module index per resource, ``-1`` for nobody.
     """
-    return arbitrate_details(activations, links, drives, threshold).winners
+    return arbitrate_details(activations, links, drives, threshold, locked).winners

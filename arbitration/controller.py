@@ -133,6 +133,10 @@ class Controller:
         self.time_slices = np.array([m.time_slice for m in self.modules], dtype=np.int64)
         self._links = links_to_matrix(links, self.names, self.weighted)
         self._reads = [m.channels for m in self.modules]
+        # modules an exclusive latch can lock (recharge): only these are gathered each step
+        self._exclusive = [
+            i for i, m in enumerate(self.modules) if m.latch is not None and m.latch.exclusive
+        ]
         self._slices = TimeSliceState(len(self.resources))
         self.batch_size = 0
         self.info: StepInfo | None = None
@@ -290,8 +294,13 @@ class Controller:
         levels = np.empty((p, n))
         for i, mod in enumerate(self.modules):
             levels[:, i] = mod.compute_activation(views[i], None if extra is None else extra[:, i])
+        locked = None
+        if self._exclusive:
+            locked = np.zeros((p, n), dtype=bool)
+            for i in self._exclusive:
+                locked[:, i] = self.modules[i].locked
         det = arbitrate_details(
-            levels, None if self.weighted else self._links, self.drives, self.threshold
+            levels, None if self.weighted else self._links, self.drives, self.threshold, locked
         )
         winners = self._slices.apply(det.winners, det.active, self.time_slices)
         commands = {

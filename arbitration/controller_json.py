@@ -22,8 +22,18 @@ import numpy as np
 from evosub.behaviours import Module
 from evosub.behaviours.codec import module_from_jsonable, module_to_jsonable
 
-SCHEMA = "evosub.controller/1"
-"""Unchanged since the stock modules became presets: files of either code load in both."""
+SCHEMA = "evosub.controller/2"
+"""Version 2 (issue 11): avoid is idle where nothing is near (``near``) and recharge's latch is
+exclusive. A version-1 file loads with its old behaviour: :data:`LEGACY_CONFIG` fills in, for
+the stock modules whose meaning changed, the values that reproduce it."""
+
+LEGACY_SCHEMAS = ("evosub.controller/1",)
+
+LEGACY_CONFIG: Mapping[str, Mapping[str, Any]] = {
+    "avoid": {"near": -1.0},  # never idle: version 1's avoid acted in free space too
+    "recharge": {"exclusive": False},  # version 1's latch could be broken off by others
+}
+"""What a version-1 file's stock modules get where their config lacks the key."""
 
 
 class SavedController(Protocol):
@@ -109,11 +119,15 @@ def decode_controller(data: Mapping[str, Any]) -> ControllerParts:
     Raises:
         ValueError: for an unknown schema version.
     """
-    if data.get("schema") != SCHEMA:
-        raise ValueError(f"unsupported controller schema {data.get('schema')!r}; expected {SCHEMA}")
+    schema = data.get("schema")
+    if schema != SCHEMA and schema not in LEGACY_SCHEMAS:
+        raise ValueError(f"unsupported controller schema {schema!r}; expected {SCHEMA}")
     modules = []
     for spec in data["modules"]:
-        mod = module_from_jsonable(spec["class"], spec["config"])
+        config = spec["config"]
+        if schema in LEGACY_SCHEMAS and spec["class"] in LEGACY_CONFIG:
+            config = {**LEGACY_CONFIG[spec["class"]], **config}
+        mod = module_from_jsonable(spec["class"], config)
         mod.set_params(np.asarray(spec["activation_params"], dtype=float))
         if spec.get("generator_params") is not None:
             mod.set_generator_params(np.asarray(spec["generator_params"], dtype=float))
@@ -131,5 +145,5 @@ def decode_controller(data: Mapping[str, Any]) -> ControllerParts:
     )
 
 
-__all__ = ["SCHEMA", "ControllerParts", "SavedController", "controller_to_dict",
-           "decode_controller"]
+__all__ = ["LEGACY_CONFIG", "LEGACY_SCHEMAS", "SCHEMA", "ControllerParts", "SavedController",
+           "controller_to_dict", "decode_controller"]

@@ -42,6 +42,12 @@ class AvoidLearner(Generator):
         pause_above: ``auto``: learning pauses when the indicator reaches this.
         window: Moving-window size of the performance indicator (seed: 30).
         speed: Wheel speed of forward/back; ``turn``: wheel speed of the turns.
+        near: The module is idle (inactive, :meth:`idle`) where no IR reading exceeds
+            this: seed 003 §1.5.1's Obstacle-Avoidance reads only the "proximity sensors"
+            and its policy is "the minimization of the activation level of the proximity
+            sensors" — with nothing near there is nothing to minimise, so it has no
+            free-space behaviour. 0.05: above the IR noise, about 4 cm from a wall on the
+            calibrated Khepera response (our choice; the seed gives no number).
     """
 
     stochastic = True
@@ -60,6 +66,7 @@ class AvoidLearner(Generator):
         window: int = 30,
         speed: float = 0.5,
         turn: float = 0.5,
+        near: float = 0.05,
     ) -> None:
         super().__init__()
         if proximity not in ("max", "sum"):
@@ -72,6 +79,7 @@ class AvoidLearner(Generator):
         self.window = ReinforcementWindow(window)
         self.switch = LearningSwitch(learning, resume_below, pause_above)
         self.table = action_wheels(speed, turn)
+        self.near = float(near)
         self.initial = np.zeros((1, 4, 9))
 
     def allocate(self, batch: int) -> None:
@@ -94,6 +102,10 @@ class AvoidLearner(Generator):
         self._pending[mask] = False
         self.window.reset(mask)
         self.switch.reset(mask)
+
+    def idle(self, inputs: Mapping[str, np.ndarray]) -> np.ndarray:
+        """``(P,)`` bool: nothing within reach (every IR reading at or below ``near``)."""
+        return inputs["ir"].max(axis=1) <= self.near
 
     @property
     def performance(self) -> np.ndarray:

@@ -130,6 +130,14 @@ class Generator(Configurable):
         """``(P,)`` bool: a sequence is under way that a ``busy`` latch keeps going; none here."""
         return np.zeros(self.batch_size, dtype=bool)
 
+    def idle(self, inputs: Mapping[str, np.ndarray]) -> np.ndarray | None:
+        """``(P,)`` bool where these inputs give the generator nothing to do, so its module
+        stays inactive whatever its activation network says; ``None`` (the default): never.
+
+        Why a hook and not a gene: an evolved bias could otherwise keep a module active
+        where its behaviour is meaningless (avoid backing up in free space scores Φ)."""
+        return None
+
     @property
     def spent(self) -> np.ndarray:
         """``(P,)`` bool: nothing to do with what is in front (a latch may idle the module)."""

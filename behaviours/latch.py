@@ -27,7 +27,14 @@ class Latch:
        generator's sequence is under way (:attr:`Generator.busy`); ``hold="charging"``:
        the module has control, is on the charger (``floor`` > 0.5) and ``battery`` < ``full``;
     2. with ``idle_when_done``, the level is 0 where the generator is ``spent`` (an explored
-       object, a failed grasp), so the module hands over instead of retrying forever.
+       object, a failed grasp, nothing near for avoid), so the module hands over instead of
+       retrying forever — or, for avoid, does nothing where it has nothing to do.
+
+    With ``exclusive``, a held module is also *locked* (:meth:`holds`): arbitration lets
+    nothing inhibit it and gives it every resource it drives, so no other module can break
+    it off. Recharge is exclusive: seed 003 §1.5.1's Recharge "freezes every motor activity
+    until the battery charge indicator is on the full zone" — a robot that could be pulled
+    off the charger would top up in sips.
 
     Attributes:
         hold: ``"busy"`` or ``"charging"``.
@@ -35,6 +42,7 @@ class Latch:
         latch_level: The activation floor while held.
         full: ``"charging"``: the battery reading that ends a recharge.
         idle_when_done: Whether step 2 applies.
+        exclusive: Whether a held module is locked (see above).
     """
 
     hold: Literal["busy", "charging"]
@@ -42,6 +50,7 @@ class Latch:
     latch_level: float = 0.9
     full: float = 0.99
     idle_when_done: bool = False
+    exclusive: bool = False
 
     def __post_init__(self) -> None:
         if self.hold not in ("busy", "charging"):
@@ -61,7 +70,19 @@ class Latch:
             latch_level=float(latch.latch_level),
             full=float(latch.full),
             idle_when_done=bool(latch.idle_when_done),
+            exclusive=bool(latch.exclusive),
         )
+
+    def holds(
+        self, inputs: Mapping[str, np.ndarray], generator: Generator, in_control: np.ndarray
+    ) -> np.ndarray:
+        """``(P,)`` bool: where step 1 holds the module (all False when ``latch`` is off)."""
+        if not self.latch:
+            return np.zeros(in_control.shape[0], dtype=bool)
+        if self.hold == "busy":
+            return np.asarray(generator.busy, dtype=bool)
+        held = in_control & (inputs["battery"][:, 0] < self.full)
+        return held & (inputs["floor"][:, 0] > 0.5)
 
     def apply(
         self,
@@ -69,16 +90,13 @@ class Latch:
         inputs: Mapping[str, np.ndarray],
         generator: Generator,
         in_control: np.ndarray,
+        held: np.ndarray | None = None,
     ) -> np.ndarray:
         """The level ``(P,)`` after the latch, for a module with ``generator`` that held a
-        resource last step where ``in_control``."""
-        if self.latch:
-            if self.hold == "busy":
-                held = generator.busy
-            else:
-                held = in_control & (inputs["battery"][:, 0] < self.full)
-                held &= inputs["floor"][:, 0] > 0.5
-            level = np.where(held, np.maximum(level, self.latch_level), level)
+        resource last step where ``in_control`` (``held``: :meth:`holds`, if already known)."""
+        if held is None:
+            held = self.holds(inputs, generator, in_control)
+        level = np.where(held, np.maximum(level, self.latch_level), level)
         if self.idle_when_done:
             level = np.where(generator.spent, 0.0, level)
         return level

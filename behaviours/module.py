@@ -124,6 +124,9 @@ class Module(Configurable):
         self.nonfinite = np.zeros(0, dtype=np.int64)
         self.level = np.zeros(0)
         self.in_control = np.zeros(0, dtype=bool)
+        # (P,) bool: an exclusive latch holds the module this step (see Latch); arbitration
+        # then lets nothing inhibit it. Set by the default activation hook.
+        self.locked = np.zeros(0, dtype=bool)
         self._standalone: dict[str, np.ndarray] = {}
         self.made_by: tuple[Callable[..., Module], dict[str, Any]] | None = None
 
@@ -170,6 +173,7 @@ class Module(Configurable):
             self.nonfinite = np.zeros(p, dtype=np.int64)
             self.level = np.zeros(p)
             self.in_control = np.zeros(p, dtype=bool)
+            self.locked = np.zeros(p, dtype=bool)
             self._standalone = {r: RESOURCES[r].initial_array(p) for r in self.drives}
         if self.network.params.shape[0] not in (1, self.batch_size):
             raise ValueError(
@@ -179,6 +183,7 @@ class Module(Configurable):
         self.nonfinite[m] = 0
         self.level[m] = 0.0
         self.in_control[m] = False
+        self.locked[m] = False
         for r, arr in self._standalone.items():
             arr[m] = RESOURCES[r].initial
         self.generator.reset(m, rng, scope)
@@ -186,12 +191,16 @@ class Module(Configurable):
 
     # ----------------------------------------------------------------- hooks
     def activation(self, inputs: Mapping[str, np.ndarray]) -> np.ndarray:
-        """Hook: activation level ``(P,)`` in [0, 1]; default: the network, then the latch."""
+        """Hook: activation level ``(P,)`` in [0, 1]; default: the network, then the latch,
+        then 0 wherever the generator is :meth:`~Generator.idle` (nothing to do)."""
         x = gather(inputs, self._parsed, self.batch_size)
         level = self.network(x, self.level)
-        if self.latch is None:
-            return level
-        return self.latch.apply(level, inputs, self.generator, self.in_control)
+        if self.latch is not None:
+            held = self.latch.holds(inputs, self.generator, self.in_control)
+            self.locked = held & self.latch.exclusive
+            level = self.latch.apply(level, inputs, self.generator, self.in_control, held)
+        idle = self.generator.idle(inputs)
+        return level if idle is None else np.where(idle, 0.0, level)
 
     def generate(self, inputs: Mapping[str, np.ndarray], control: np.ndarray) -> GeneratorOutput:
         """Hook: commands and signals for the batch; default: the generator."""

@@ -173,11 +173,13 @@ RECHARGE = Preset(
     # active on the charger when the battery is below about 0.7
     suggested=(0.0,) * 6 + (-8.0, 8.0, 0.0, -2.5),
     defaults={"inputs": ("battery", "floor")},
-    latch=Latch("charging"),
-    latch_options=("full", "latch", "latch_level"),
+    latch=Latch("charging", exclusive=True),
+    latch_options=("full", "latch", "latch_level", "exclusive"),
 )
 """Freezes every motor until the battery reads full: once it has had control on the
-charger it stays active until ``battery >= full`` (a recharge started is finished)."""
+charger it is locked until ``battery >= full`` — nothing inhibits it and it keeps every
+motor (seed 003 §1.5.1: "freezes every motor activity until the battery charge indicator is
+on the full zone"; a recharge started is finished)."""
 
 AVOID = Preset(
     "avoid",

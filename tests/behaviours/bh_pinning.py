@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from evosub.arbitration.controller_json import LEGACY_CONFIG
 from evosub.behaviours import STOCK_MODULES
 
 P = 3
@@ -76,7 +77,8 @@ def module_type(module) -> str:
 
 def record_module(name: str, case: int) -> dict[str, np.ndarray]:
     """Levels, commands and signals ``(STEPS, P, w)`` of one configured stock module."""
-    config = CASES[name][case]
+    # the stock modules as they were when recorded (a version-1 controller file's meaning)
+    config = {**LEGACY_CONFIG.get(name, {}), **CASES[name][case]}
     module = STOCK_MODULES[name](**config)
     module.set_params(activation_genes(module, 100 + case))
     module.reset(P, [np.random.default_rng(s) for s in (11, 12, 13)])

@@ -8,6 +8,9 @@ from bh_world import Box2D, Encounters, object_pattern, wall_pattern
 from evosub.behaviours import AVOID, IDENTIFY, WANDER, Module
 
 ALWAYS_ON = [0.0] * 9 + [10.0]
+NEVER_IDLE = -1.0
+"""``near`` for the learning rule alone: avoid acts every step, free space too, as it learns
+(the stock avoid is idle where nothing is near; tested in test_bh_stock.py)."""
 
 
 def run_avoid(module: Module, steps: int, seed: int, p: int = 8, size: float = 0.7):
@@ -22,8 +25,9 @@ def run_avoid(module: Module, steps: int, seed: int, p: int = 8, size: float = 0
 
 
 def test_avoid_reinforcement_average_climbs_above_zero():
-    learner = run_avoid(AVOID(activation_params=ALWAYS_ON), 600, seed=0)[0]
-    frozen = run_avoid(AVOID(learning="off", activation_params=ALWAYS_ON), 600, seed=0)[0]
+    learner = run_avoid(AVOID(activation_params=ALWAYS_ON, near=NEVER_IDLE), 600, seed=0)[0]
+    frozen = run_avoid(
+        AVOID(learning="off", activation_params=ALWAYS_ON, near=NEVER_IDLE), 600, seed=0)[0]
     # the untrained (uniform random) policy scores about zero in this cramped box
     assert abs(frozen[-100:].mean()) < 0.15
     assert learner[-100:].mean() > 0.4
@@ -32,7 +36,7 @@ def test_avoid_reinforcement_average_climbs_above_zero():
 
 
 def test_avoid_learned_policy_backs_or_turns_at_a_wall():
-    m = AVOID(activation_params=ALWAYS_ON)
+    m = AVOID(activation_params=ALWAYS_ON, near=NEVER_IDLE)
     run_avoid(m, 600, seed=1)
     ahead = np.zeros((8, 8))
     ahead[:, 2:4] = 0.9
@@ -42,21 +46,21 @@ def test_avoid_learned_policy_backs_or_turns_at_a_wall():
 
 
 def test_avoid_pretrain_export_import_pause_and_auto_resume():
-    trained = AVOID(activation_params=ALWAYS_ON)
+    trained = AVOID(activation_params=ALWAYS_ON, near=NEVER_IDLE)
     run_avoid(trained, 400, seed=2, size=1.0)
     weights = trained.generator.export_state()["weights"]
     # a pretrained module starts paused ("auto") and keeps its imported weights ...
-    pre = AVOID(learning="auto", activation_params=ALWAYS_ON)
+    pre = AVOID(learning="auto", activation_params=ALWAYS_ON, near=NEVER_IDLE)
     pre.generator.import_state({"weights": weights[0]})
     pre.reset(8)
     assert not pre.generator.learning.any()
     assert np.array_equal(pre.generator.weights, np.broadcast_to(weights[0], (8, 4, 9)))
     # ... and resumes learning by itself when its indicator drops below the threshold:
     # a blank (untrained) policy in the cramped box scores below a 0.3 threshold.
-    blank = AVOID(learning="auto", resume_below=0.3, activation_params=ALWAYS_ON)
+    blank = AVOID(learning="auto", resume_below=0.3, activation_params=ALWAYS_ON, near=NEVER_IDLE)
     perf, _ = run_avoid(blank, 200, seed=3)
     assert blank.generator.learning.any()
-    never = AVOID(learning="off", resume_below=0.3, activation_params=ALWAYS_ON)
+    never = AVOID(learning="off", resume_below=0.3, activation_params=ALWAYS_ON, near=NEVER_IDLE)
     run_avoid(never, 200, seed=3)
     assert not never.generator.learning.any()
     assert np.array_equal(never.generator.weights, np.zeros((8, 4, 9)))

@@ -69,3 +69,22 @@ def test_recharge_drives_all_motors_and_defers_them():
     m.reset(1)
     out = m.act({"battery": np.zeros((1, 1)), "floor": np.ones((1, 1))}, np.array([True]))
     assert out.defer["wheels"].all() and out.defer["gripper"].all()
+
+
+def test_avoid_is_idle_where_nothing_is_near_whatever_its_genes():
+    """Seed 003 §1.5.1: avoid reads the proximity sensors and minimises their activation; with
+    nothing near it has nothing to do — even genes that say "always active" leave it off."""
+    from evosub.behaviours import AVOID
+
+    m = AVOID(activation_params=ON)
+    m.reset(3, [np.random.default_rng(i) for i in range(3)])
+    ir = np.zeros((3, 8))
+    ir[1, 2] = 0.04  # below `near` (0.05): noise, not an obstacle
+    ir[2, 2] = 0.3  # a wall ahead
+    level, cmd, _ = m.step({"ir": ir})
+    assert level.tolist()[:2] == [0.0, 0.0]
+    assert level[2] > 0.99
+    # the legacy setting (a version-1 controller file) acts in free space as before
+    legacy = AVOID(activation_params=ON, near=-1.0)
+    legacy.reset(1, [np.random.default_rng(0)])
+    assert legacy.step({"ir": np.zeros((1, 8))})[0][0] > 0.99
