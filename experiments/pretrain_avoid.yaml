@@ -1,21 +1,26 @@
 name: pretrain_avoid
 description: >
-  Seed 003 §1.5.1: the obstacle-avoidance module is trained before evolution
-  (fig. 1.17: its reinforcement, averaged over a moving window, climbs above
-  zero within the first minutes). The robot wanders in a cluttered arena;
-  avoid takes over near obstacles and learns to minimise the proximity
-  activation. `evosub pretrain` runs this and writes the learned policy for
-  recharge.yaml and collect.yaml.
-world: cluttered
+  Seed 003 §1.5.1: the obstacle-avoidance module is trained before evolution,
+  on its own ("Both the Wander and Obstacle-Avoidance modules were separately
+  trained before evolution"; fig. 1.17: its reinforcement, averaged over a
+  moving window, climbs above zero within the first minutes). Avoid alone
+  drives the robot in the recharge arena, active at every step, and learns to
+  minimise the proximity activation. `evosub pretrain` runs this and writes
+  the learned policy for recharge.yaml.
+world: recharge
 episode:
+  engine: kinematic
+  # the recharge experiment's control period (one action every 0.3 s)
   control_dt: 0.3
   steps: 2000
   seed: 3
 architecture:
   modules:
-    - type: wander
-      config: {speed: 0.8}
     - type: avoid
-      time_slice: 2
-  links:
-    - {from: avoid, to: wander}
+      # Alone, avoid must act everywhere to learn (never idle while it trains: near < 0).
+      # Trained with wander instead, it only ever met walls while wander pushed it in, and
+      # learned to back straight up — which, paired with wander, is an endless back-and-forth
+      # at the first wall (measured: 0.29 Φ for a robot that never recharges, against 0.42
+      # with the policy trained alone, which turns).
+      config: {near: -1.0}
+      activation: {inputs: [], recurrent: false, params: [10], evolve: false}

@@ -13,14 +13,13 @@ episode:
   # generation's best is re-checked in pybullet, the physics reference (evolution.validation).
   engine: kinematic
   # Seed 003 §1.5.1 limits life to 200 actions, "roughly corresponding to twice
-  # the battery life span", with a battery lasting 40–60 s: so one action every
-  # 0.5 s (200 actions = 100 s). §1.3's 300 ms is the corridor experiment's; at
-  # 300 ms, 200 actions are 60 s, a robot at full speed never needs to recharge
-  # more than once, and a non-recharging robot can score 0.67 — recharging
-  # barely pays, and did not evolve here. At 0.5 s the most Φ a robot that never
-  # recharges can score is 0.40 (`phi_ceiling_without_recharge`: full speed,
-  # battery empty after 80 actions); the seed's figure for its world is 0.55.
-  control_dt: 0.5
+  # the battery life span" (40-60 s), and says the most Φ a robot can score without
+  # recharging is "approximately 0.55". Both cannot hold at once: at 0.5 s per action the
+  # no-recharge ceiling is 0.40 (`phi_ceiling_without_recharge`: full speed, battery empty
+  # after 80 actions). The 0.55 ceiling implies §1.3's 300 ms: 133 actions at full speed in
+  # an empty world (ceiling 0.67), about 0.55 once walls and turns cost Φ. We keep 300 ms:
+  # 200 actions are then 60 s, one recharge per life.
+  control_dt: 0.3
   steps: 200
   seed: 1
 architecture:
@@ -31,15 +30,17 @@ architecture:
     - type: recharge
     - type: avoid
       time_slice: 2
-      # `evosub pretrain experiments/pretrain_avoid.yaml`: 8 robots, 10 simulated
-      # minutes in the cluttered arena; reinforcement average +1.00 at the end.
-      # One row per action (forward, left, right, back): 8 IR weights, bias.
+      # `evosub pretrain experiments/pretrain_avoid.yaml`: avoid alone, 8 robots, 10
+      # simulated minutes in this arena; reinforcement average +1.00 at the end. One row
+      # per action (forward, left, right, back): 8 IR weights, bias. It turns away from
+      # walls; trained beside wander it learned to back straight up instead, and then a
+      # robot rocks back and forth at the first wall it meets.
       pretrained:
         weights:
-          [[0.0618, -0.5890, -0.5206, -0.5293, -1.2648, -1.2836, 0.5168, 0.8512, -1.8161],
-          [-0.1275, 0.1249, -0.0212, -1.5589, -2.5331, 0.6893, 0.6312, 1.3271, -0.8712],
-          [-0.0126, -1.3027, -1.1200, -0.8491, -0.9869, -1.1437, 0.6863, 0.1949, -1.2145],
-          [0.0784, 1.7668, 1.6619, 2.9374, 4.7847, 1.7380, -1.8343, -2.3732, 3.9018]]
+          [[-0.2337, -0.0457, -0.2696, -0.1659, 0.0821, 0.0642, 2.9633, 2.8896, -2.0809],
+          [0.6303, -0.0862, 0.0831, 0.0374, -0.3555, 0.369, -1.0513, -0.3603, -1.2878],
+          [-0.164, 0.0358, -0.1895, -0.1987, -0.3217, -0.7119, -0.3276, -0.2056, 6.0025],
+          [-0.2326, 0.0961, 0.376, 0.3272, 0.5951, 0.2787, -1.5845, -2.3237, -2.6338]]
   links:
     - {from: recharge, to: wander}
     - {from: recharge, to: follow_light}
@@ -54,8 +55,9 @@ architecture:
 # genes above are not used by evolution.
 task:
   # Φ = V (1 − √Δv)(1 − i) per action, accumulated and normalised by the life
-  # limit (episode.steps, 200 actions); an empty battery stops the robot. Above
-  # 0.40 only a robot that recharges.
+  # limit (episode.steps, 200 actions); an empty battery stops the robot. Hand-set
+  # strategies in this world (benchmarks/seed003_strategies.py, docs/results/README.md):
+  # explore-and-return beats camping at the charger and never recharging.
   name: phi
 evolution:
   batch: 1000               # kinematic: the whole generation in one batch
