@@ -11,7 +11,7 @@ world: recharge
 episode:
   engine: kinematic
   # the recharge experiment's control period (one action every 0.3 s)
-  control_dt: 0.3
+  control_dt: 0.35
   steps: 2000
   seed: 3
 architecture:
@@ -20,7 +20,8 @@ architecture:
       # Alone, avoid must act everywhere to learn (never idle while it trains: near < 0).
       # Trained with wander instead, it only ever met walls while wander pushed it in, and
       # learned to back straight up — which, paired with wander, is an endless back-and-forth
-      # at the first wall (measured: 0.29 Φ for a robot that never recharges, against 0.42
-      # with the policy trained alone, which turns).
+      # at the first wall (measured at 0.3 s per action in R1's world, 20 episodes: a
+      # hand-set explore-and-return robot scored 0.35 Φ with that policy, 0.44 with the
+      # policy trained alone, which turns).
       config: {near: -1.0}
       activation: {inputs: [], recurrent: false, params: [10], evolve: false}

@@ -14,12 +14,13 @@ episode:
   engine: kinematic
   # Seed 003 §1.5.1 limits life to 200 actions, "roughly corresponding to twice
   # the battery life span" (40-60 s), and says the most Φ a robot can score without
-  # recharging is "approximately 0.55". Both cannot hold at once: at 0.5 s per action the
-  # no-recharge ceiling is 0.40 (`phi_ceiling_without_recharge`: full speed, battery empty
-  # after 80 actions). The 0.55 ceiling implies §1.3's 300 ms: 133 actions at full speed in
-  # an empty world (ceiling 0.67), about 0.55 once walls and turns cost Φ. We keep 300 ms:
-  # 200 actions are then 60 s, one recharge per life.
-  control_dt: 0.3
+  # recharging is "approximately 0.55" (fig. 1.18). One action every 0.35 s meets both:
+  # 200 actions are 70 s, 1.75 battery lives at full speed, and a robot that never
+  # recharges can score at most 0.57 (`phi_ceiling_without_recharge`: full speed, empty
+  # after 114 actions, in a world without walls). Measured (docs/results/README.md "R1"):
+  # at 0.5 s that ceiling is 0.40; at 0.3 s it is 0.67 and an evolved robot that never
+  # recharges (0.44 on fresh episodes) did as well as the best of five that did (0.38-0.44).
+  control_dt: 0.35
   steps: 200
   seed: 1
 architecture:
@@ -30,17 +31,17 @@ architecture:
     - type: recharge
     - type: avoid
       time_slice: 2
-      # `evosub pretrain experiments/pretrain_avoid.yaml`: avoid alone, 8 robots, 10
+      # `evosub pretrain experiments/pretrain_avoid.yaml`: avoid alone, 8 robots, 12
       # simulated minutes in this arena; reinforcement average +1.00 at the end. One row
       # per action (forward, left, right, back): 8 IR weights, bias. It turns away from
       # walls; trained beside wander it learned to back straight up instead, and then a
       # robot rocks back and forth at the first wall it meets.
       pretrained:
         weights:
-          [[-0.2337, -0.0457, -0.2696, -0.1659, 0.0821, 0.0642, 2.9633, 2.8896, -2.0809],
-          [0.6303, -0.0862, 0.0831, 0.0374, -0.3555, 0.369, -1.0513, -0.3603, -1.2878],
-          [-0.164, 0.0358, -0.1895, -0.1987, -0.3217, -0.7119, -0.3276, -0.2056, 6.0025],
-          [-0.2326, 0.0961, 0.376, 0.3272, 0.5951, 0.2787, -1.5845, -2.3237, -2.6338]]
+          [[2.4716, -0.1984, -1.3073, -2.2670, -1.9391, 2.4419, 1.1785, 1.4254, -1.1204],
+          [-1.2737, -0.4846, -0.8274, -0.6837, 0.3147, -0.1696, 0.4345, 0.6104, -2.7233],
+          [-0.6736, 0.0999, 0.3626, 0.2003, -0.3287, -0.3282, -0.3906, -0.8782, 6.0991],
+          [-0.5243, 0.5830, 1.7720, 2.7504, 1.9530, -1.9441, -1.2224, -1.1576, -2.2555]]
   links:
     - {from: recharge, to: wander}
     - {from: recharge, to: follow_light}

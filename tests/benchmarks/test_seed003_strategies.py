@@ -13,9 +13,9 @@ EPISODES = 8
 def test_explore_and_return_beats_camping_and_sprinting_in_the_shipped_world():
     got = {name: strategies.score(name, EPISODES, "kinematic") for name in strategies.STRATEGIES}
     explorer, camper, sprinter = (got[n] for n in ("explore-and-return", "camper", "sprinter"))
-    # by a clear margin in Φ (20 episodes: 0.441 against 0.312 and 0.374)
-    assert explorer["fitness"].mean() > camper["fitness"].mean() + 0.06
-    assert explorer["fitness"].mean() > sprinter["fitness"].mean() + 0.03
+    # by a clear margin in Φ (20 episodes: 0.465 against 0.303 and 0.346)
+    assert explorer["fitness"].mean() > camper["fitness"].mean() + 0.08
+    assert explorer["fitness"].mean() > sprinter["fitness"].mean() + 0.06
     # and by what each one does: the explorer sees more of the arena than the camper, and it
     # recharges, which the sprinter never does
     assert explorer["coverage"].mean() > camper["coverage"].mean() + 0.15

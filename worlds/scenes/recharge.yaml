@@ -9,9 +9,10 @@ description: >
 # open and avoid has nothing to do there. The seed's environment also holds "several small
 # objects" (its fig. 1.16); placed here as small fixed cylinders (three layouts were tried:
 # in the middle, by the walls, in the corners) they trapped robots between the object, a
-# wall and the light — with an avoid trained alone in a cluttered arena, the hand-set
-# explore-and-return robot fell from 0.48 to 0.28-0.36 Φ and the no-recharge one from 0.42
-# to 0.25-0.33 (20 episodes each) — so stage 1 has none yet; stage 2's collect scene has them.
+# wall and the light — at 0.3 s per action, with an avoid trained alone in a cluttered
+# arena, the hand-set explore-and-return robot fell from 0.48 to 0.28-0.36 Φ and the
+# no-recharge one from 0.42 to 0.25-0.33 (20 episodes each) — so stage 1 has none yet;
+# stage 2's collect scene has them.
 arena:
   size: [0.60, 0.45]
   wall_height: 0.05
