@@ -48,6 +48,13 @@ STRATEGIES: dict[str, tuple[str, ...]] = {
     "camper": (f"{FOLLOW}=[0,0,0,0,0,0,0,0,0,0,4]",),
     "sprinter": (f"{FOLLOW}=[0,0,0,0,0,0,0,0,0,0,-10]", f"{RECHARGE}=[0,0,0,0,0,0,0,0,0,-10]"),
 }
+NO_RECHARGE = (
+    f"architecture.modules.follow_light.activation={{evolve: false, params: {[0] * 10 + [-10]}}}",
+    f"architecture.modules.recharge.activation={{evolve: false, params: {[0] * 9 + [-10]}}}",
+)
+"""``--set`` overrides that hold follow_light and recharge off, for evolution: the same
+architecture, budget and task, for the best a robot that never recharges finds — R1's measured
+no-recharge ceiling (``phi_ceiling_without_recharge`` is the bound in a world without walls)."""
 COLUMNS = ("fitness", "coverage", "full_recharges", "charger_share")
 FIRST_SEED = 1000
 

@@ -5,10 +5,12 @@ Slow (minutes): run by ``make reference``, never by ``make test``. Each run goes
 evaluations per second, how many seeds reach the seed's threshold, and the champion re-scored on
 fresh episodes) is printed.
 
-Thresholds (seed 003 figs. 1.18 and 1.20): R1 — best fitness above the maximum without
-recharging (the seed's is about 0.55; ours, `phi_ceiling_without_recharge` for the experiment's
-battery and 200 actions of 0.5 s, is 0.40) within 20 generations, with a champion that returns to
-the charger; R2 —
+Thresholds (seed 003 figs. 1.18 and 1.20): R1 — the behaviour, not only the number: each
+champion on 20 fresh episodes (pybullet) beats the best robot that never recharges (the same
+architecture evolved with follow_light and recharge held off, the same budget:
+``benchmarks/seed003_strategies.py``'s NO_RECHARGE), recharges fully at least once per life and
+visits at least half of the arena's 0.1 m cells (explore-and-return, fig. 1.18) — in 2 of 3
+seeds; R2 —
 stage-2 best fitness above 1.5 (at least one object grasped and released outside the arena).
 """
 
@@ -19,13 +21,14 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from script_loader import load_script
 
+from evosub.commands.assess import assess_run
 from evosub.commands.runs import prepare_experiment
 from evosub.genomes import load_genome
 from evosub.run.evaluate import ChunkEvaluator
 from evosub.run.evolve import evolve
 from evosub.run.setup import stage_setup
-from evosub.worlds.tasks import phi_ceiling_without_recharge
 
 pytestmark = pytest.mark.slow
 
@@ -33,6 +36,8 @@ ROOT = Path(os.environ.get("EVOSUB_REFERENCE_DIR", "runs/reference"))
 WORKERS = int(os.environ.get("EVOSUB_WORKERS", "2"))
 SEEDS = (0, 1, 2)
 FRESH = list(range(1000, 1020))  # episode seeds never used by evolution
+
+strategies = load_script("benchmarks/seed003_strategies.py")
 
 
 def _rescore(experiment, folder: Path) -> np.ndarray:
@@ -70,23 +75,31 @@ def _evolve(experiment_name: str, seed: int):
     return experiment, summary
 
 
-def _no_recharge_ceiling(experiment) -> float:
-    scene = experiment.stage_worlds[0]
-    battery = scene.robots[0].model.battery
-    return phi_ceiling_without_recharge(battery, scene.control_dt, experiment.spec.episode.steps)
+def _assess(folder: Path):
+    """The champion on the 20 fresh pybullet episodes ``evosub assess`` plays."""
+    result = assess_run(folder, episodes=len(FRESH), first_seed=FRESH[0])
+    assert result.behaviour is not None
+    return result
 
 
-def test_r1_recharge_beats_the_no_recharge_maximum():
-    reached = []
+def test_r1_explores_returns_and_beats_the_best_robot_that_never_recharges():
+    experiment = prepare_experiment("recharge", list(strategies.NO_RECHARGE), seed=0)
+    folder = ROOT / "recharge-norecharge-seed0"
+    ceiling = _assess(evolve(experiment, folder, workers=WORKERS, force=True).folder)
+    bar = float(ceiling.fitness.mean())
+    print(f"\nR1 no-recharge ceiling (evolved, seed 0): {bar:.4f} on {len(FRESH)} fresh episodes")
+    passed = []
     for seed in SEEDS:
-        experiment, summary = _evolve("recharge", seed)
-        rescored = _rescore(experiment, summary.folder)
-        _report(f"R1 seed {seed}", summary, rescored)
-        ceiling = _no_recharge_ceiling(experiment)
-        reached.append(max(r["best"] for r in summary.metrics) > ceiling)
-    print(f"\nR1: {sum(reached)} of {len(SEEDS)} seeds above {ceiling:.3f} (no-recharge maximum) "
-          "within 20 generations")
-    assert sum(reached) >= 2
+        _, summary = _evolve("recharge", seed)
+        got = _assess(summary.folder)
+        table = got.behaviour.table()
+        row = (float(got.fitness.mean()), float(table["coverage"].mean()),
+               float(table["full_recharges"].mean()))
+        print(f"R1 seed {seed}: champion {row[0]:.4f} ± {got.fitness.std():.4f}, coverage "
+              f"{row[1]:.2f}, full recharges {row[2]:.2f} per life")
+        passed.append(row[0] > bar and row[1] >= 0.5 and row[2] >= 1.0)
+    print(f"R1: {sum(passed)} of {len(SEEDS)} seeds explore, return and beat {bar:.4f}")
+    assert sum(passed) >= 2
 
 
 def test_r2_collect_collects_and_releases_after_a_few_stage_two_generations():
