@@ -27,8 +27,7 @@ class Latch:
        generator's sequence is under way (:attr:`Generator.busy`); ``hold="charging"``:
        the module has control, is on the charger (``floor`` > 0.5) and ``battery`` < ``full``;
     2. with ``idle_when_done``, the level is 0 where the generator is ``spent`` (an explored
-       object, a failed grasp, nothing near for avoid), so the module hands over instead of
-       retrying forever — or, for avoid, does nothing where it has nothing to do.
+       object, a failed grasp), so the module hands over instead of retrying forever.
 
     With ``exclusive``, a held module is also *locked* (:meth:`holds`): arbitration lets
     nothing inhibit it and gives it every resource it drives, so no other module can break
