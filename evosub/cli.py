@@ -247,6 +247,8 @@ class _StderrHandler(logging.Handler):
     """Writes to whatever ``sys.stderr`` is when a record arrives (tests swap it)."""
 
     def emit(self, record: logging.LogRecord) -> None:
+        if record.name.startswith("evosub.progress"):
+            return  # the progress display has shown it already; the run's log keeps it
         try:
             print(self.format(record), file=sys.stderr)
         except Exception:  # noqa: BLE001 - logging must never raise

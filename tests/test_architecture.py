@@ -48,11 +48,11 @@ MAY_IMPORT = {
     "plots": RUNTIME | {"robots", "worlds", "numpy", "networkx", "matplotlib", "imageio"},
     "run": RUNTIME | {"robots", "worlds", "spec", "plots", "numpy"},
     "commands": RUNTIME | {"robots", "worlds", "spec", "plots", "run", "numpy", "yaml",
-                           "pybullet"},
+                           "pybullet", "tqdm"},
     "cli": RUNTIME | {"root", "spec", "plots", "commands", "numpy"},
 }
 THIRD_PARTY = {"numpy", "networkx", "pybullet", "numba", "yaml", "matplotlib", "imageio",
-               "ray", "rclpy", "gymnasium", "pettingzoo", "py_trees"}
+               "ray", "rclpy", "gymnasium", "pettingzoo", "py_trees", "tqdm"}
 
 
 def _files(folder: str) -> list[Path]:

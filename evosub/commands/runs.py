@@ -15,6 +15,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
+from evosub.commands.progress import ProgressDisplay
 from evosub.commands.replay import REPLAY_ENGINE, replay
 from evosub.errors import SpecError
 from evosub.plots.fitness import fitness_png
@@ -81,14 +82,9 @@ def prepare_experiment(
     )
 
 
-def _progress(row: dict[str, Any]) -> None:
-    rate = row["evaluations"] / row["seconds"] if row["seconds"] > 0 else float("inf")
-    print(
-        f"[{row['stage']}] generation {row['generation'] + 1}/{row['of']}  best {row['best']:.4f}"
-        f"  mean {row['mean']:.4f}  best ever {row['best_ever']:.4f}  {rate:.1f} evals/s",
-        file=sys.stderr,
-        flush=True,
-    )
+def display(args: argparse.Namespace) -> ProgressDisplay:
+    """The progress display the command line's ``-q`` / ``-v`` ask for."""
+    return ProgressDisplay(quiet=args.quiet, verbose=args.verbose)
 
 
 def _report(summary: Any) -> None:
@@ -105,9 +101,8 @@ def cmd_evolve(args: argparse.Namespace) -> int:
     experiment = prepare_experiment(args.file, args.set, args.seed, args.generations,
                                     args.population, args.stage)
     out = args.out or str(Path("runs") / experiment.spec.name)
-    progress = None if args.quiet else _progress
     try:
-        summary = evolve(experiment, out, workers=args.workers, progress=progress,
+        summary = evolve(experiment, out, workers=args.workers, progress=display(args).evolution,
                          force=args.force)
     except KeyboardInterrupt:
         return _interrupted(out)
@@ -118,7 +113,7 @@ def cmd_evolve(args: argparse.Namespace) -> int:
 def cmd_resume(args: argparse.Namespace) -> int:
     try:
         summary = resume(args.dir, workers=args.workers, generations=args.generations,
-                         progress=None if args.quiet else _progress)
+                         progress=display(args).evolution)
     except KeyboardInterrupt:
         return _interrupted(args.dir)
     _report(summary)

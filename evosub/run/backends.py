@@ -15,7 +15,7 @@ import traceback
 from multiprocessing.connection import Connection
 from typing import Any, Protocol
 
-from evosub.run.evaluate import Chunk, ChunkEvaluator, ChunkResult
+from evosub.run.evaluate import Chunk, ChunkEvaluator, ChunkResult, Tick
 from evosub.run.setup import EvalSetup
 
 
@@ -26,7 +26,10 @@ class Backend(Protocol):
 
     def configure(self, setup: EvalSetup) -> None: ...
 
-    def map(self, chunks: list[Chunk]) -> list[ChunkResult]: ...
+    def map(self, chunks: list[Chunk], tick: Tick | None = None) -> list[ChunkResult]:
+        """Evaluate ``chunks``; ``tick`` (if given) sees the episodes done so far, over all
+        the chunks, as often as the backend can tell."""
+        ...
 
     def close(self) -> None: ...
 
@@ -43,10 +46,17 @@ class InProcessBackend:
         self.close()
         self._evaluator = ChunkEvaluator(setup)
 
-    def map(self, chunks: list[Chunk]) -> list[ChunkResult]:
+    def map(self, chunks: list[Chunk], tick: Tick | None = None) -> list[ChunkResult]:
         if self._evaluator is None:
             raise RuntimeError("configure() the backend before map()")
-        return [self._evaluator.evaluate(c) for c in chunks]
+        results: list[ChunkResult] = []
+        done = 0
+        for c in chunks:
+            offset = done
+            part = None if tick is None else (lambda d, offset=offset: tick(offset + d))
+            results.append(self._evaluator.evaluate(c, part))
+            done += results[-1].fitness.size
+        return results
 
     def close(self) -> None:
         if self._evaluator is not None:
@@ -137,7 +147,7 @@ class ProcessPoolBackend:
         for k in range(self.workers):
             self._receive(k)
 
-    def map(self, chunks: list[Chunk]) -> list[ChunkResult]:
+    def map(self, chunks: list[Chunk], tick: Tick | None = None) -> list[ChunkResult]:
         results: list[ChunkResult] = []
         try:
             for start in range(0, len(chunks), self.workers):
@@ -145,6 +155,8 @@ class ProcessPoolBackend:
                 for k, chunk in enumerate(group):
                     self._conns[k].send(("eval", chunk))
                 results += [self._receive(k) for k in range(len(group))]
+                if tick is not None:  # the workers do not report inside a chunk
+                    tick(sum(r.fitness.size for r in results))
         except KeyboardInterrupt:
             self._stop_now()  # the chunks in flight are not wanted: do not wait for them
             raise

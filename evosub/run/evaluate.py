@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import logging
 import traceback
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -36,6 +37,9 @@ if TYPE_CHECKING:
     from evosub.arbitration import Controller
 
 logger = logging.getLogger(__name__)
+Tick = Callable[[float], None]
+"""Progress inside an evaluation: called with the episodes done so far (fractions while a
+world batch is part-way through its steps), so a long generation can show how far it got."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -90,10 +94,12 @@ class ChunkEvaluator:
         return SignalActuators(controller, self.setup.signals)
 
     def fitness_for_seeds(
-        self, genes: np.ndarray, seeds: list, epochs: list[int] | None = None
+        self, genes: np.ndarray, seeds: list, epochs: list[int] | None = None,
+        tick: Tick | None = None,
     ) -> tuple[np.ndarray, list[str]]:
         """Fitness of episode ``k`` = genome row ``k`` with seed ``seeds[k]`` (epoch index
-        ``epochs[k]``, default 0), in world batches of equal size."""
+        ``epochs[k]``, default 0), in world batches of equal size; ``tick`` sees the episodes
+        done after every control step."""
         epochs = [0] * len(seeds) if epochs is None else epochs
         jobs = len(seeds)
         out = np.full(jobs, np.nan)
@@ -105,17 +111,32 @@ class ChunkEvaluator:
         for start in range(0, jobs, size):
             stop = min(start + size, jobs)
             pad = list(range(start, stop)) + [stop - 1] * (size - (stop - start))
+            after_step = None if tick is None else self._stepper(tick, start, stop - start)
             try:
-                fit = self._episodes(genes[pad], [seeds[k] for k in pad], [epochs[k] for k in pad])
+                fit = self._episodes(genes[pad], [seeds[k] for k in pad], [epochs[k] for k in pad],
+                                     after_step=after_step)
                 out[start:stop] = fit[: stop - start]
             except Exception:  # noqa: BLE001 - a failed evaluation is the worst, and logged
                 errors.append(traceback.format_exc())
                 self.close()  # the world may be in any state: rebuild it
+            if tick is not None:
+                tick(stop)
         return out, errors
+
+    def _stepper(self, tick: Tick, start: int, size: int) -> Callable[[], None]:
+        """An ``after_step`` hook: the batch's share of its epoch's steps, as episodes done."""
+        steps = self.setup.plan.steps
+        count = [0]
+
+        def step() -> None:
+            count[0] += 1
+            tick(start + size * min(count[0] / steps, 1.0))
+
+        return step
 
     def _episodes(
         self, genes: np.ndarray, seeds: list, epochs: list[int],
-        meter: BehaviourMeter | None = None,
+        meter: BehaviourMeter | None = None, after_step: Callable[[], None] | None = None,
     ) -> np.ndarray:
         world, ctl = self._ensure(len(seeds))
         install(ctl, self.setup.gmap, genes)
@@ -123,7 +144,7 @@ class ChunkEvaluator:
         task.reset(len(seeds), self._bounds)
         on_trial, on_step = meter.hooks(world, task.done) if meter is not None else (None, None)
         play(world, self.policy(ctl), seeds, self.setup.plan, epochs=epochs, task=task,
-             on_trial=on_trial, on_step=on_step)
+             on_trial=on_trial, on_step=on_step, after_step=after_step)
         return task.fitness()
 
     def assess(
@@ -146,8 +167,9 @@ class ChunkEvaluator:
             raise
         return fitness, meter.result() if meter is not None else None
 
-    def evaluate(self, chunk: Chunk) -> ChunkResult:
-        """Raw fitness ``(n, rows)`` of a chunk (rows = trials × epochs); idempotent."""
+    def evaluate(self, chunk: Chunk, tick: Tick | None = None) -> ChunkResult:
+        """Raw fitness ``(n, rows)`` of a chunk (rows = trials × epochs); idempotent. ``tick``
+        sees the chunk's episodes done as they progress."""
         rows, seed = self.setup.episodes_per_genome, self.setup.run_seed
         epochs = self.setup.plan.epochs
         genes = np.repeat(np.asarray(chunk.genes, dtype=np.float64), rows, axis=0)
@@ -157,7 +179,7 @@ class ChunkEvaluator:
             for r in range(rows)
         ]
         epoch_of = [r % epochs for _ in chunk.individuals for r in range(rows)]
-        fit, errors = self.fitness_for_seeds(genes, seeds, epoch_of)
+        fit, errors = self.fitness_for_seeds(genes, seeds, epoch_of, tick)
         return ChunkResult(fit.reshape(len(chunk.individuals), rows), tuple(errors))
 
 
@@ -166,16 +188,24 @@ class Evaluator:
 
     def __init__(self, backend: Any) -> None:
         self.backend = backend
+        self.rows = 1  # episodes per genome, of the stage configured
 
     def configure(self, setup: EvalSetup) -> None:
         self.backend.configure(setup)
+        self.rows = setup.episodes_per_genome
 
-    def evaluate(self, genes: np.ndarray, generation: int) -> np.ndarray:
-        """Raw fitness ``(N, trials × epochs)``; errors are logged, their episodes are NaN."""
+    def evaluate(self, genes: np.ndarray, generation: int,
+                 progress: Callable[[float, int], None] | None = None) -> np.ndarray:
+        """Raw fitness ``(N, trials × epochs)``; errors are logged, their episodes are NaN.
+
+        ``progress(done, total)`` sees the episodes evaluated so far: after every control step
+        in this process, after each worker's chunk with a pool."""
         n = genes.shape[0]
         parts = np.array_split(np.arange(n), min(self.backend.workers, n))
         chunks = [Chunk(generation, idx, genes[idx]) for idx in parts if idx.size]
-        results = self.backend.map(chunks)
+        total = n * self.rows
+        tick = None if progress is None else (lambda done: progress(done, total))
+        results = self.backend.map(chunks, tick)
         for result in results:
             for error in result.errors:
                 logger.error("generation %d: an evaluation failed:\n%s", generation, error)

@@ -41,6 +41,10 @@ from evosub.spec.reader import dump, load
 
 logger = logging.getLogger(__name__)
 Progress = Callable[[dict[str, Any]], None]
+"""Called with each finished generation's metrics row (plus ``of``, the stage's budget, and
+``best_ever``), and while a generation is evaluated with ``{"event": "evaluations", "stage",
+"generation", "of", "done", "total"}`` (episodes). The command line's display is one
+(:mod:`evosub.commands.progress`); the loop itself prints nothing."""
 
 
 @dataclass(frozen=True)
@@ -191,6 +195,19 @@ class Run:
                           self.spec.stages[self.stage].name, self.elapsed,
                           reached[0] if reached else None)
 
+    def _tick(self, stage: str, budget: int) -> Callable[[float, int], None] | None:
+        """The evaluator's progress callback for the generation about to be evaluated."""
+        progress, optimiser = self.progress, self.optimiser
+        if progress is None or optimiser is None:
+            return None
+        generation = optimiser.generation
+
+        def tick(done: float, total: int) -> None:
+            progress({"event": "evaluations", "stage": stage, "generation": generation,
+                      "of": budget, "done": done, "total": total})
+
+        return tick
+
     def _validates(self, generation: int, budget: int) -> bool:
         """Whether this generation's best is re-checked: every n-th, and a stage's last."""
         check = self.spec.evolution.validation
@@ -243,7 +260,7 @@ class Run:
         while optimiser.generation < budget and not self._reached_target():
             start = time.perf_counter()
             genes = optimiser.ask()
-            raw = evaluator.evaluate(genes, len(self.metrics))
+            raw = evaluator.evaluate(genes, len(self.metrics), self._tick(stage.name, budget))
             fitness = aggregate_fitness(raw[:, None, :], trials=spec.evolution.aggregate)
             stats = optimiser.tell(fitness)
             done = self.metrics[-1]["total_evaluations"] if self.metrics else 0

@@ -26,6 +26,7 @@ from evosub.spec.evolution import (
 )
 from evosub.spec.reader import load
 from evosub.spec.scenes import load_scene, scene_path
+from evosub.spec.smoke import smoke_budget
 from evosub.spec.stock import find, stock_names
 from evosub.worlds.engines import (
     DEFAULT_ENGINE,
@@ -252,7 +253,10 @@ def load_experiment(name_or_path: str | Path) -> Experiment:
 
 def check_experiment(spec: ExperimentSpec, source: Source, path: Path) -> Experiment:
     """Resolve and check a parsed experiment: its architecture, the world of every stage, and
-    what the optimiser needs — every check a run needs, before anything is evaluated."""
+    what the optimiser needs — every check a run needs, before anything is evaluated.
+
+    Under ``EVOSUB_SMOKE`` the budget is first cut to a smoke test's (:mod:`evosub.spec.smoke`)."""
+    spec = smoke_budget(spec)
     check_architecture(spec.architecture, source, ("architecture",))
     for key, message in stage_problems(spec.stages, spec.architecture.names):
         raise source.error(("stages", *key), message)
