@@ -17,6 +17,7 @@ from typing import Any
 
 from evosub.commands.progress import ProgressDisplay
 from evosub.commands.replay import REPLAY_ENGINE, replay
+from evosub.commands.sweep import is_sweep, parse_seeds, plot_sweep, sweep, sweep_runs
 from evosub.errors import SpecError
 from evosub.plots.fitness import fitness_png
 from evosub.plots.graph import graph_png
@@ -98,6 +99,8 @@ def _report(summary: Any) -> None:
 
 
 def cmd_evolve(args: argparse.Namespace) -> int:
+    if args.seeds is not None:
+        return _evolve_sweep(args)
     experiment = prepare_experiment(args.file, args.set, args.seed, args.generations,
                                     args.population, args.stage)
     out = args.out or str(Path("runs") / experiment.spec.name)
@@ -107,6 +110,33 @@ def cmd_evolve(args: argparse.Namespace) -> int:
     except KeyboardInterrupt:
         return _interrupted(out)
     _report(summary)
+    return 0
+
+
+def _evolve_sweep(args: argparse.Namespace) -> int:
+    """``evolve --seeds``: one run per seed and the sweep's summary (:mod:`.sweep`)."""
+    if args.seed is not None:
+        raise SpecError("--seed", 0, "", "give --seed or --seeds, not both")
+    seeds = parse_seeds(args.seeds)
+
+    def make(seed: int) -> Experiment:
+        return prepare_experiment(args.file, args.set, seed, args.generations, args.population,
+                                  args.stage)
+
+    first = make(seeds[0])  # every check before anything is written
+    out = Path(args.out or Path("runs") / f"{first.spec.name}-sweep")
+    show = display(args)
+    try:
+        rows = sweep(make, seeds, out, workers=args.workers, display=show)
+    except KeyboardInterrupt:
+        print(f"interrupted; continue the sweep with the same command (finished seeds are "
+              f"skipped, the one in progress resumed): {out}", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    for row in rows:
+        print(f"seed {row['seed']}: best {row['best_fitness']:.4f}, champion "
+              f"{row['champion_score']:.4f} ({row['generations']} generations)")
+    for name in ("sweep.csv", "sweep.md", "fitness.png"):
+        print(f"  {out / name}")
     return 0
 
 
@@ -182,6 +212,13 @@ def run_graph(args: argparse.Namespace) -> int:
 
 
 def cmd_plot(args: argparse.Namespace) -> int:
+    thresholds = {f"{v:g}": v for v in args.threshold or []}
+    if len(args.dirs) == 1 and is_sweep(args.dirs[0]):
+        path = plot_sweep(args.dirs[0], args.output, args.title, thresholds)
+        for seed, rows in sweep_runs(args.dirs[0]):
+            print(f"seed {seed}: {len(rows)} generation(s), last best {rows[-1]['best']:.4f}")
+        print(f"wrote {path}")
+        return 0
     runs = [RunFolder(d).read_metrics() for d in args.dirs]
     if len(args.dirs) == 1:
         out = Path(args.output) if args.output else Path(args.dirs[0]) / "fitness.png"
@@ -189,7 +226,6 @@ def cmd_plot(args: argparse.Namespace) -> int:
     else:
         out = Path(args.output or "fitness.png")
         title = f"best and mean fitness, median and IQR over {len(runs)} runs"
-    thresholds = {f"{v:g}": v for v in args.threshold or []}
     path = fitness_png(out, runs, title=args.title or title, thresholds=thresholds)
     for d, rows in zip(args.dirs, runs):
         last = rows[-1] if rows else None
@@ -217,6 +253,9 @@ def add_commands(sub: Any) -> None:
     p.add_argument("file", help="an experiment YAML file (or a stock experiment name)")
     p.add_argument("--out", default=None, help="run folder (default runs/<experiment name>)")
     p.add_argument("--seed", type=int, default=None, help="run seed (evolution.seed)")
+    p.add_argument("--seeds", default=None, metavar="LIST",
+                   help="a sweep: one run per seed (e.g. 0-9 or 0,3,7) in OUT/seed-S, and a "
+                        "summary; re-running it skips finished seeds")
     p.add_argument("--generations", type=int, default=None, help="generations of every stage")
     p.add_argument("--population", type=int, default=None, help="population size")
     p.add_argument("--workers", type=positive_int, default=1,
@@ -236,7 +275,8 @@ def add_commands(sub: Any) -> None:
     p.set_defaults(func=cmd_resume)
 
     p = sub.add_parser("plot", help="fitness curves of one or more run folders")
-    p.add_argument("dirs", nargs="+", help="run folders (several: median and IQR)")
+    p.add_argument("dirs", nargs="+",
+                   help="run folders (several: median and IQR), or one sweep folder")
     p.add_argument("-o", "--output", default=None,
                    help="PNG (default DIR/fitness.png, or fitness.png for several runs)")
     p.add_argument("--threshold", type=float, action="append", help="reference line (repeatable)")
