@@ -60,10 +60,11 @@ def _epoch_index(text: str) -> int:
 
 def _replay(args: argparse.Namespace) -> int:
     from evosub.commands.replay import replay
-    from evosub.commands.runs import is_run_folder, run_replay
+    from evosub.commands.runs import run_replay
     from evosub.spec.experiment import load_experiment
+    from evosub.spec.stock import run_folder_or_experiment
 
-    if is_run_folder(args.file):
+    if run_folder_or_experiment(args.file) == "run":
         return run_replay(args)
     if args.out is None:
         print("evosub replay: --out is required for an experiment file", file=sys.stderr)
@@ -79,11 +80,12 @@ def _replay(args: argparse.Namespace) -> int:
 
 
 def _graph(args: argparse.Namespace) -> int:
-    from evosub.commands.runs import is_run_folder, run_graph
+    from evosub.commands.runs import run_graph
     from evosub.plots.graph import graph_png
     from evosub.spec.experiment import load_experiment
+    from evosub.spec.stock import run_folder_or_experiment
 
-    if is_run_folder(args.file):
+    if run_folder_or_experiment(args.file) == "run":
         return run_graph(args)
     experiment = load_experiment(args.file)
     controller = experiment.make_controller()
@@ -135,11 +137,17 @@ def _pretrain(args: argparse.Namespace) -> int:
 
 
 def _export(args: argparse.Namespace) -> int:
-    from evosub.commands.export import export_experiment
+    from evosub.commands.export import export_experiment, export_run
     from evosub.spec.experiment import load_experiment
+    from evosub.spec.stock import run_folder_or_experiment
 
-    path = export_experiment(load_experiment(args.file), args.output)
-    print(f"wrote {path} (load it with evosub.arbitration.Controller.from_dict)")
+    if run_folder_or_experiment(args.file) == "run":
+        path = export_run(args.file, args.output)
+        what = "the run's champion"
+    else:
+        path = export_experiment(load_experiment(args.file), args.output)
+        what = "the architecture as written"
+    print(f"wrote {path}: {what} (load it with evosub.arbitration.Controller.from_dict)")
     return 0
 
 
@@ -206,8 +214,10 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--module", action="append", help="only this module (repeatable)")
     p.set_defaults(func=_pretrain)
 
-    p = sub.add_parser("export", help="write an architecture as JSON for embedding")
-    p.add_argument("file", help="an experiment YAML file (or a stock experiment name)")
+    p = sub.add_parser("export", help="write an architecture (or a run's champion) as JSON "
+                                      "for embedding")
+    p.add_argument("file", help="an experiment YAML file, a stock experiment name, or a run "
+                                "folder")
     p.add_argument("-o", "--output", default="controller.json", help="JSON file to write")
     p.set_defaults(func=_export)
 

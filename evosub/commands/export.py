@@ -1,4 +1,5 @@
-"""``evosub export``: an architecture as a JSON file that numpy alone can run.
+"""``evosub export``: an architecture, or a run's champion, as a JSON file that numpy alone
+can run.
 
 The JSON is :meth:`Controller.to_dict`: module classes and their configuration,
 activation genes, the links, and each adaptive module's learned (or
@@ -16,6 +17,7 @@ import numpy as np
 
 from evosub.arbitration import Controller
 from evosub.files import write_text
+from evosub.run.folder import RunError, RunFolder
 from evosub.spec.experiment import Experiment
 
 
@@ -29,3 +31,11 @@ def export_experiment(experiment: Experiment, path: str | Path) -> Path:
     controller = experiment.make_controller()
     controller.reset(1, [np.random.default_rng(0)])  # allocate state: pretrained, if any
     return export_controller(controller, path)
+
+
+def export_run(folder: str | Path, path: str | Path) -> Path:
+    """A run folder's champion controller: ``champion.json``'s ``controller`` entry alone."""
+    record = RunFolder(folder).read_champion()
+    if "controller" not in record:
+        raise RunError(Path(folder) / "champion.json", "has no controller entry")
+    return write_text(path, json.dumps(record["controller"], indent=1) + "\n")

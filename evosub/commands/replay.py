@@ -20,6 +20,7 @@ import numpy as np
 
 from evosub.arbitration import Controller
 from evosub.commands.episode import EpisodeTrace, run_episode
+from evosub.errors import SpecError
 from evosub.files import write_text
 from evosub.plots.trace import trace_png
 from evosub.plots.trajectory import (
@@ -161,6 +162,14 @@ class ReplaySummary:
         return out
 
 
+def check_epoch(epoch: int, epochs: int, name: str) -> None:
+    """``--epoch`` must name an epoch the experiment has: a flag that does not apply is an
+    error, never silently played as something else."""
+    if epoch >= epochs:
+        raise SpecError("--epoch", 0, "", f"{name} has {epochs} epoch(s) per episode "
+                                          f"(expected 0 to {epochs - 1}, got {epoch})")
+
+
 def replay(
     experiment: Experiment,
     out: str | Path,
@@ -180,6 +189,7 @@ def replay(
     With ``trace``, generators' internal states are recorded too (:class:`StateTrace`); an
     architecture without any is logged as a warning, and no trace files are written.
     """
+    check_epoch(epoch, experiment.plan().epochs, experiment.path.name)
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)
     plan = experiment.plan() if steps is None else single_trial(steps)

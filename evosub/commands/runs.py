@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from evosub.commands.progress import ProgressDisplay
-from evosub.commands.replay import REPLAY_ENGINE, replay
+from evosub.commands.replay import REPLAY_ENGINE, check_epoch, replay
 from evosub.commands.sweep import is_sweep, parse_seeds, plot_sweep, sweep, sweep_runs
 from evosub.errors import SpecError
 from evosub.plots.fitness import fitness_png
@@ -65,6 +65,10 @@ def prepare_experiment(
     if generations is not None:
         assignments.append(f"evolution.generations={generations}")
     spec, source = load_with_overrides(ExperimentSpec, path, assignments)
+    if population is not None and spec.evolution.optimiser == "esp":
+        raise SpecError("--population", 0, "", f"{path.name} evolves with ESP, which has no "
+                        "single population: set the members of each sub-population with "
+                        "--set evolution.esp.population=N")
     if generations is not None and spec.stages:
         spec = replace(spec, stages=tuple(replace(s, generations=generations) for s in spec.stages))
     experiment = check_experiment(spec, source, path)
@@ -167,6 +171,7 @@ def run_replay(args: argparse.Namespace) -> int:
     )
     seed = experiment.spec.episode.seed if args.seed is None else args.seed
     epoch = getattr(args, "epoch", 0)
+    check_epoch(epoch, setup.plan.epochs, str(args.file))
     engine = getattr(args, "engine", None) or REPLAY_ENGINE
     if engine not in ENGINES:
         raise SpecError("--engine", 0, "", unknown_engine(engine))
@@ -284,10 +289,5 @@ def add_commands(sub: Any) -> None:
     p.set_defaults(func=cmd_plot)
 
 
-def is_run_folder(path: str) -> bool:
-    """``evosub replay`` and ``graph`` take a run folder or an experiment file."""
-    return Path(path).is_dir()
-
-
-__all__ = ["SpecError", "add_commands", "is_run_folder", "prepare_experiment", "run_graph",
+__all__ = ["SpecError", "add_commands", "prepare_experiment", "run_graph",
            "run_replay"]

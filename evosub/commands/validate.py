@@ -19,7 +19,7 @@ from evosub.run.checks import check_runnable
 from evosub.spec.experiment import ExperimentSpec, check_experiment
 from evosub.spec.reader import compose, load, read_text
 from evosub.spec.scenes import load_scene
-from evosub.spec.stock import PACKAGES, is_file_reference, stock_names, stock_path
+from evosub.spec.stock import PACKAGES, is_file_reference, stock_path, unknown_anything
 
 
 def _check_scene(path: Path) -> None:
@@ -53,8 +53,8 @@ def resolve(name_or_path: str | Path) -> Path:
         path = stock_path(kind, str(name_or_path))
         if path is not None:
             return path
-    known = "; ".join(f"{kind}s: {', '.join(stock_names(kind))}" for kind in PACKAGES)
-    raise SpecError(str(name_or_path), 0, "", f"no such file or stock name ({known})")
+    raise SpecError(str(name_or_path), 0, "", unknown_anything(str(name_or_path),
+                                                               tuple(PACKAGES)))
 
 
 def validate_file(name_or_path: str | Path) -> str:

@@ -22,6 +22,7 @@ import numpy as np
 from evosub.arbitration import ChannelError, Controller
 from evosub.behaviours import Module, build_module, module_factory
 from evosub.errors import Source, SpecError, SpecValueError
+from evosub.registry import unknown_name_hint
 
 LinkState = Literal["present", "absent", "evolvable"]
 
@@ -156,7 +157,7 @@ def check_architecture(spec: ArchitectureSpec, source: Source, path: tuple = ())
             if end not in names:
                 raise source.error(
                     (*path, "links", i, key),
-                    f"link to unknown module {end!r} (modules: {', '.join(names)})",
+                    f"link to unknown module {end!r} ({unknown_name_hint(end, names)})",
                 )
 
 

@@ -23,6 +23,7 @@ from evosub.errors import SpecValueError
 from evosub.evolution import make_selection
 from evosub.evolution.variation import check_crossover, check_mutations
 from evosub.genomes import MAX_BITS
+from evosub.registry import unknown_name_hint
 from evosub.worlds.engines import ENGINES, unknown_engine
 from evosub.worlds.tasks import Task, TaskError, make_task, task_class, task_params
 
@@ -310,7 +311,8 @@ def stage_problems(stages: tuple[StageSpec, ...], modules: tuple[str, ...]) -> l
         for j, module in enumerate(stage.modules):
             if module not in modules:
                 problems.append(((i, "modules", j),
-                                 f"unknown module {module!r} (modules: {', '.join(modules)})"))
+                                 f"unknown module {module!r} "
+                                 f"({unknown_name_hint(module, list(modules))})"))
             elif module in seen:
                 problems.append(((i, "modules", j),
                                  f"module {module!r} is already added by stage {seen[module]!r}"))

@@ -16,6 +16,7 @@ with the offending field's name: the reader turns that into the field's line.
 from __future__ import annotations
 
 import dataclasses
+import difflib
 import types
 import typing
 from collections.abc import Mapping
@@ -145,7 +146,10 @@ class _Reader:
         if origin is Literal:
             value = self._scalar(node, path, tp)
             if value not in get_args(tp):
-                raise self.fail(node, path, f"{value!r} is not allowed (expected {_describe(tp)})")
+                close = difflib.get_close_matches(str(value), [str(a) for a in get_args(tp)], n=1)
+                hint = f"did you mean {close[0]!r}? " if close else ""
+                raise self.fail(node, path, f"{value!r} is not allowed ({hint}expected "
+                                            f"{_describe(tp)})")
             return value
         if tp in (bool, int, float, str):
             return self._primitive(tp, node, path)

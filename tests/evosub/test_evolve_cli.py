@@ -212,3 +212,12 @@ def test_a_run_killed_with_sigkill_resumes_to_the_same_result(tmp_path, four):
     assert metrics(out) == metrics(four)
     assert champion(out) == champion(four)
     assert not list((out / "checkpoints").glob(".*.tmp"))  # leftovers of the killed write
+
+
+def test_export_takes_a_run_folder_and_writes_its_champion(four, tmp_path, capsys):
+    out = tmp_path / "controller.json"
+    assert main(["export", str(four), "-o", str(out)]) == 0
+    assert "the run's champion" in capsys.readouterr().out
+    exported = json.loads(out.read_text())
+    assert exported == json.loads((four / "champion.json").read_text())["controller"]
+    assert Controller.from_dict(exported).names == ("wander", "follow_light", "recharge", "avoid")

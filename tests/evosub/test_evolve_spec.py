@@ -43,7 +43,11 @@ def test_defaults_resolve_to_one_stage_of_every_module(tmp_path):
     ("extra", "line", "message"),
     [
         ("stages:\n  - {name: a, modules: [wander, nope]}\n", 8, "stages[0].modules[1]: unknown "
-         "module 'nope' (modules: wander, avoid)"),
+         "module 'nope' (expected one of: wander, avoid)"),
+        ("stages:\n  - {name: a, modules: [wander, avoi]}\n", 8, "stages[0].modules[1]: unknown "
+         "module 'avoi' (did you mean 'avoid'? expected one of: wander, avoid)"),
+        ("evolution:\n  aggregate: worse\n", 8, "evolution.aggregate: 'worse' is not allowed "
+         "(did you mean 'worst'? expected one of 'mean', 'worst', 'sum')"),
         ("stages:\n  - {name: a, modules: [wander]}\n", 7, "no stage adds module(s) avoid"),
         ("stages:\n  - {name: a, modules: [wander]}\n  - {name: b, modules: [avoid, wander]}\n",
          9, "stages[1].modules[1]: module 'wander' is already added by stage 'a'"),
