@@ -4,7 +4,7 @@ VENV    := .venv
 BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 
-.PHONY: install run test bench reference lint clean
+.PHONY: install run test readme bench reference lint clean
 
 $(BIN)/python:
 	$(PY) -m venv $(VENV)
@@ -29,6 +29,11 @@ run: install
 
 test: install
 	$(BIN)/python -m pytest -q -n 2
+
+# Every command of the README, in order, in a fresh folder, on a smoke-test budget
+# (EVOSUB_SMOKE=1; tests/test_readme.py).
+readme: install
+	$(BIN)/python -m pytest -q -m slow tests/test_readme.py
 
 bench: install
 	$(BIN)/python benchmarks/bench.py

@@ -222,7 +222,7 @@ def _parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_export)
 
     p = sub.add_parser("demo", help="drive a scripted Braitenberg robot and record it")
-    p.add_argument("--out", default="runs/default", help="output folder (default: runs/default)")
+    p.add_argument("--out", default="runs/demo", help="output folder (default: runs/demo)")
     p.add_argument("--scene", default="recharge", help="stock scene name or YAML path")
     p.add_argument("--seconds", type=float, default=60.0, help="simulated seconds (default 60)")
     p.add_argument("--seed", type=int, default=0, help="episode seed (default 0)")
