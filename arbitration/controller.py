@@ -334,9 +334,15 @@ class Controller:
     def from_dict(cls, data: Mapping[str, Any]) -> Controller:
         """Rebuild a controller saved by :meth:`to_dict` (numpy + networkx only).
 
+        ``data`` may also be a whole ``champion.json`` of a run folder, which holds the
+        champion's controller under ``"controller"`` beside its genome and scores: a user who
+        loads the file they were told holds the champion gets the champion.
+
         Raises:
             ValueError: for an unknown schema version.
         """
+        if "schema" not in data and isinstance(data.get("controller"), Mapping):
+            data = data["controller"]
         parts = decode_controller(data)
         return cls(
             parts.modules,

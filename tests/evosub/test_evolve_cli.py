@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -221,3 +223,28 @@ def test_export_takes_a_run_folder_and_writes_its_champion(four, tmp_path, capsy
     exported = json.loads(out.read_text())
     assert exported == json.loads((four / "champion.json").read_text())["controller"]
     assert Controller.from_dict(exported).names == ("wander", "follow_light", "recharge", "avoid")
+
+
+def test_champion_json_loads_with_numpy_and_networkx_alone(four):
+    """What docs/evolution.md promises: ``Controller.from_dict`` on the file as it is, in a
+    process where pybullet, matplotlib, yaml and numba cannot be imported."""
+    script = (
+        "import json, sys\n"
+        "for lib in ('pybullet', 'matplotlib', 'yaml', 'numba', 'imageio', 'tqdm'):\n"
+        "    sys.modules[lib] = None\n"
+        "import numpy as np\n"
+        "from evosub.arbitration import Controller\n"
+        f"champion = json.load(open({str(four / 'champion.json')!r}))\n"
+        "whole = Controller.from_dict(champion)\n"
+        "inner = Controller.from_dict(champion['controller'])\n"
+        "obs = {'ir': np.full((1, 8), 0.3), 'light': np.zeros((1, 8)), 'floor': np.zeros((1, 1)),\n"
+        "       'battery': np.ones((1, 1))}\n"
+        "for c in (whole, inner):\n"
+        "    c.reset(1, [np.random.default_rng(0)])\n"
+        "print([c.step(obs)['wheels'].round(6).tolist() for c in (whole, inner)])\n"
+    )
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                          timeout=120)
+    assert done.returncode == 0, done.stderr
+    first, second = json.loads(done.stdout)
+    assert first == second
