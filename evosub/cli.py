@@ -59,6 +59,7 @@ def _epoch_index(text: str) -> int:
 
 
 def _replay(args: argparse.Namespace) -> int:
+    from evosub.commands.progress import ProgressDisplay
     from evosub.commands.replay import replay
     from evosub.commands.runs import run_replay
     from evosub.spec.experiment import load_experiment
@@ -71,7 +72,8 @@ def _replay(args: argparse.Namespace) -> int:
         return EXIT_BAD_INPUT
     experiment = load_experiment(args.file)
     result = replay(experiment, args.out, seed=args.seed, steps=args.steps, gif=args.gif,
-                    trace=args.trace, epoch=args.epoch, engine=args.engine)
+                    trace=args.trace, epoch=args.epoch, engine=args.engine,
+                    display=ProgressDisplay(quiet=args.quiet, verbose=args.verbose))
     for line in result.lines(experiment.spec.name):
         print(line)
     for f in result.files:

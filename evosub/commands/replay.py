@@ -20,11 +20,13 @@ import numpy as np
 
 from evosub.arbitration import Controller
 from evosub.commands.episode import EpisodeTrace, run_episode
+from evosub.commands.progress import ProgressDisplay
 from evosub.errors import SpecError
 from evosub.files import write_text
 from evosub.plots.trace import trace_png
 from evosub.plots.trajectory import (
     activity_png,
+    caption_frame,
     scene_frame,
     trajectory_png,
     trials_png,
@@ -180,6 +182,7 @@ def replay(
     trace: bool = False,
     epoch: int = 0,
     engine: str | None = None,
+    display: ProgressDisplay | None = None,
 ) -> ReplaySummary:
     """Run one episode of ``experiment`` (or of ``controller`` in its world) and record it.
 
@@ -188,6 +191,7 @@ def replay(
     several trials also gets ``trials.png`` (x over time and the path of every trial).
     With ``trace``, generators' internal states are recorded too (:class:`StateTrace`); an
     architecture without any is logged as a warning, and no trace files are written.
+    ``display`` shows the episode's steps and the GIF's frames as they go.
     """
     check_epoch(epoch, experiment.plan().epochs, experiment.path.name)
     folder = Path(out)
@@ -213,16 +217,22 @@ def replay(
 
         frames_every = max(1, int(round(0.3 / dt))) if gif else 0
         renderer = None
+        captions: list[str] = []  # one per frame: time, battery, the module driving the wheels
+
+        def caption() -> str:
+            row = recorder.rows[-1]
+            battery = f"  battery {float(row['battery']):.2f}" if "battery" in row else ""
+            return (f"t {float(row['time']):.1f} s{battery}  "
+                    f"wheels: {row.get('winner.wheels') or 'nobody'}")
+
         if not hasattr(world, "client_ids"):  # an engine without a renderer: matplotlib
 
             def renderer() -> np.ndarray:
-                row = recorder.rows[-1]
-                caption = (f"t {row['time']:.1f} s  battery {row.get('battery', 0.0):.2f}  "
-                           f"wheels: {row.get('winner.wheels') or '-'}")
                 objects = world.object_positions()[0] if scene.objects else None
-                return scene_frame(scene, world.poses()[0], objects, caption)
+                return scene_frame(scene, world.poses()[0], objects, caption())
 
         recorder = EpisodeRecorder(world, frames_every=frames_every, renderer=renderer)
+        tick = None if display is None else display.counter("replay", steps, "steps")
         activations = EpisodeTrace()
         states = StateTrace(ctl) if trace else None
 
@@ -234,6 +244,10 @@ def replay(
                 {f"activation.{n}": f"{a:.4f}" for n, a in zip(ctl.names, ctl.info.activations[0])}
             )
             recorder.record(obs, {r: c[:, None] for r, c in commands.items()}, labels)
+            if renderer is None and len(recorder.frames) > len(captions):
+                captions.append(caption())  # pybullet drew the frame: caption it when written
+            if tick is not None:
+                tick(t + 1)
             meter_step(t, obs, commands)
             if states is not None:
                 states.record(obs)
@@ -254,9 +268,22 @@ def replay(
             folder / "activity.png", ctl.names, activations.activation_matrix(), wheel_winners, dt,
             title=f"{experiment.spec.name}: module activations, seed {seed}",
         ))
+        if display is not None:
+            display.finish()
         if gif:
             fps = min(20.0, 1.0 / (frames_every * dt))
-            files.append(write_gif(folder / "episode.gif", recorder.frames, fps=fps))
+            frames = recorder.frames
+            if captions:
+                count = None if display is None else display.counter(
+                    "GIF frames", len(frames), "frames")
+                frames = []
+                for k, (frame, text) in enumerate(zip(recorder.frames, captions)):
+                    frames.append(caption_frame(frame, text))
+                    if count is not None:
+                        count(k + 1)
+                if display is not None:
+                    display.finish()
+            files.append(write_gif(folder / "episode.gif", frames, fps=fps))
         kinds = {z.name: z.kind for z in scene.zones}
         trials = _trials(recorder, plan.trials, kinds)
         if plan.trials > 1:

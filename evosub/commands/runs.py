@@ -180,7 +180,7 @@ def run_replay(args: argparse.Namespace) -> int:
         out = Path(args.out) if args.out else Path(args.file) / "replay"
         result = replay(experiment, out, seed=seed, steps=args.steps, gif=args.gif,
                         controller=champion.controller(), trace=getattr(args, "trace", False),
-                        epoch=epoch, engine=engine)
+                        epoch=epoch, engine=engine, display=display(args))
     scored = setup if args.steps is None else setup.with_steps(args.steps)
     evaluator = ChunkEvaluator(replace(scored, engine=engine))
     try:

@@ -37,7 +37,12 @@ def draw_scene(ax: plt.Axes, scene: SceneSpec, objects: np.ndarray | None = None
                 lw=0,
             )
         ax.add_patch(patch)
-        ax.annotate(zone.name, zone.position, ha="center", va="center", fontsize=6, color="w")
+        # the name just above the zone, never over the path inside it
+        top = zone.radius if zone.shape == "circle" else zone.size[1] / 2  # type: ignore[index]
+        ax.annotate(f"{zone.name}" if zone.name == zone.kind else f"{zone.name} ({zone.kind})",
+                    (zone.position[0], zone.position[1] + top), ha="center", va="bottom",
+                    fontsize=8, color="#111111", xytext=(0, 1), textcoords="offset points",
+                    bbox={"facecolor": "white", "alpha": 0.75, "lw": 0, "pad": 1.0})
     t = scene.arena.wall_thickness
     for (ax0, ay0), (bx, by) in scene.arena.segments():
         ax.plot([ax0, bx], [ay0, by], color="#555555", lw=max(1.0, 300 * t), solid_capstyle="butt")
@@ -49,8 +54,9 @@ def draw_scene(ax: plt.Axes, scene: SceneSpec, objects: np.ndarray | None = None
             rect = Rectangle((-sx / 2, -sy / 2), sx, sy, color="#777777")
             rect.set_transform(Affine2D().rotate_deg(ob.yaw).translate(*ob.position) + ax.transData)
             ax.add_patch(rect)
-    for light in scene.lights:
-        ax.plot(*light.position[:2], marker="*", ms=14, color="#f5c400", mec="#8a6d00")
+    for k, light in enumerate(scene.lights):
+        ax.plot(*light.position[:2], marker="*", ms=14, color="#f5c400", mec="#8a6d00", ls="",
+                label="light" if k == 0 else None)
     if objects is not None and len(objects):
         ax.plot(objects[:, 0], objects[:, 1], "o", ms=3, color="#3a7d44", label="objects")
 
@@ -70,14 +76,14 @@ def trajectory_png(
     Labels take the colours of their place in ``label_order`` (the module
     order, so that they match the activity plot), others follow.
     """
-    fig, ax = plt.subplots(figsize=(6, 6))
+    fig, ax = plt.subplots(figsize=(7.5, 6))
     draw_scene(ax, scene, objects)
     segments = np.stack([xy[:-1], xy[1:]], axis=1)
     if labels is None:
         lc = LineCollection(list(segments), cmap="viridis", lw=1.6)
         lc.set_array(np.arange(len(segments)) * dt)
         ax.add_collection(lc)
-        fig.colorbar(lc, ax=ax, shrink=0.7, label="time (s)")
+        fig.colorbar(lc, ax=ax, shrink=0.6, label="time (s)", location="bottom", pad=0.12)
     else:
         names = list(dict.fromkeys([*label_order, *labels]))
         shown = set(labels)
@@ -86,16 +92,34 @@ def trajectory_png(
         ax.add_collection(LineCollection(list(segments), colors=colours, lw=1.8))
         for i, name in enumerate(names):
             if name in shown:
-                ax.plot([], [], color=cmap(i % 10), lw=3, label=name or "(nobody)")
-        ax.legend(loc="upper left", fontsize=7, framealpha=0.8)
-    ax.plot(*xy[0], "o", color="#1f77b4", ms=6, label="start")
-    ax.plot(*xy[-1], "s", color="#d62728", ms=6, label="end")
+                ax.plot([], [], color=cmap(i % 10), lw=3,
+                        label=f"driven by {name}" if name else "wheels undriven")
+    ax.plot(*xy[0], "o", color="white", mec="black", ms=8, ls="", label="start", zorder=5)
+    ax.plot(*xy[-1], "X", color="black", ms=9, ls="", label="end", zorder=5)
+    # outside the arena, on the right: the path is never hidden behind it
+    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8, frameon=False)
     ax.set_aspect("equal")
     ax.autoscale_view()
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_title(title or scene.name)
     return save_figure(fig, path)
+
+
+def caption_frame(frame: np.ndarray, caption: str) -> np.ndarray:
+    """``frame`` ``(h, w, 3)`` with ``caption`` (time, battery, who drives) in its top-left
+    corner, drawn as :func:`scene_frame` draws its own: a frame of pybullet's renderer says
+    as much as a kinematic one."""
+    h, w = frame.shape[:2]
+    dpi = 100
+    fig = plt.figure(figsize=(w / dpi, h / dpi), dpi=dpi)
+    fig.figimage(frame, 0, 0, origin="upper")
+    fig.text(0.01, 0.99, caption, va="top", ha="left", fontsize=7,
+             bbox={"facecolor": "white", "alpha": 0.8, "lw": 0, "pad": 1.5})
+    fig.canvas.draw()
+    rgb = np.asarray(fig.canvas.buffer_rgba())[..., :3].copy()  # type: ignore[attr-defined]
+    plt.close(fig)
+    return rgb
 
 
 def scene_frame(
