@@ -107,6 +107,7 @@ def _graph(args: argparse.Namespace) -> int:
 
 def _pretrain(args: argparse.Namespace) -> int:
     from evosub.commands.pretrain import pretrain
+    from evosub.commands.progress import ProgressDisplay
     from evosub.spec.experiment import load_experiment
 
     experiment = load_experiment(args.file)
@@ -118,6 +119,7 @@ def _pretrain(args: argparse.Namespace) -> int:
             batch=args.batch,
             seed=args.seed,
             modules=args.module,
+            display=ProgressDisplay(quiet=args.quiet, verbose=args.verbose),
         )
     except ValueError as exc:
         print(f"{args.file}: {exc}", file=sys.stderr)

@@ -128,6 +128,6 @@ def test_the_readme_runs_top_to_bottom(tmp_path):
     for expected in ("runs/default/champion.json", "runs/default/replay/episode.gif",
                      "runs/default/graph.png", "runs/collect/replay/trajectory.png",
                      "runs/r1/sweep.md", "runs/r1/seed-2/champion.json", "runs/r1/fitness.png",
-                     "runs/pretrain/identify.json", "controller.json", "collect.json",
+                     "runs/pretrain/avoid.json", "controller.json", "collect.json",
                      "runs/tmaze/h2_sweep.png"):
         assert (tmp_path / expected).is_file(), expected

@@ -19,6 +19,7 @@ import numpy as np
 from evosub.arbitration import Controller
 from evosub.behaviours import Generator, Module
 from evosub.commands.episode import run_episode
+from evosub.commands.progress import ProgressDisplay
 from evosub.files import write_text
 from evosub.spec.experiment import Experiment
 
@@ -49,8 +50,10 @@ def pretrain(
     seed: int | None = None,
     modules: list[str] | None = None,
     every: int = 100,
+    display: ProgressDisplay | None = None,
 ) -> list[Pretrained]:
-    """Pretrain and write ``OUT/<module>.json`` for every (chosen) adaptive module."""
+    """Pretrain and write ``OUT/<module>.json`` for every (chosen) adaptive module;
+    ``display`` shows the steps done and the time left (a pretraining takes minutes)."""
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)
     steps = experiment.spec.episode.steps if steps is None else steps
@@ -67,8 +70,12 @@ def pretrain(
                 )
         curves: dict[str, list[np.ndarray]] = {m.name: [] for m in chosen}
 
+        tick = None if display is None else display.counter("pretrain", steps, "steps")
+
         def keep_charged(t: int, obs: dict, commands: dict) -> None:
             world.set_battery(1.0)
+            if tick is not None:
+                tick(t + 1)
             if t % every == 0 or t == steps - 1:
                 for m in chosen:
                     curves[m.name].append(_indicator(m, batch))
@@ -78,6 +85,8 @@ def pretrain(
                 m.generator.keep_experience = True
         seeds = [np.random.SeedSequence([seed, i]) for i in range(batch)]
         run_episode(world, controller, seeds, steps, on_step=keep_charged)
+        if display is not None:
+            display.finish()
         results = []
         for m in chosen:
             indicator = curves[m.name][-1]
