@@ -5,11 +5,14 @@ order the generator's ``trace()`` names its quantities:
 
 * neuron activities as one panel per neuron, filled to the line (seed 004 fig. 12: H0…H3,
   M0, M1), on 0..1 when the values stay there;
-* synaptic strengths (a quantity named ``weights``) as a heatmap synapse × time (every
-  synapse at once, seed 003 fig. 1.9's "all strengths changing") above the lines of the few
-  synapses that change most, which a heatmap cannot show precisely;
-* the floor sensor ``F`` as the bottom panel when the robot has one, so changes in the
-  network can be read against where the robot was (seed 004 fig. 12).
+* synaptic strengths (a quantity named ``weights``) as heatmaps synapse × time, one per
+  postsynaptic neuron (``into H0``, ``into M0`` …, each row a presynaptic unit), so that 27
+  synapses stay readable (seed 003 fig. 1.9's "all strengths changing"), above the lines of
+  the few synapses that change most, which a heatmap cannot show precisely — or, when no
+  strength changes at all, a note saying so instead of flat lines;
+* the floor sensor ``F`` as the bottom panel when the robot has one and it reads anything
+  during the episode, so changes in the network can be read against where the robot was
+  (seed 004 fig. 12); a floor that never changes is left out, not drawn as an empty panel.
 
 A CTRNN's pre-sigmoid states γ are in ``trace.csv`` but not drawn: the activations carry the
 same information on a bounded scale, which is what the seed plots.
@@ -94,28 +97,44 @@ def trace_png(
     if not shown or any(v.ndim != 2 or v.shape[0] == 0 for v in shown.values()):
         raise ValueError("nothing to plot: no traced quantity with at least one step")
     blocks: list[tuple[str, str, float]] = []  # (quantity, kind, height)
+    notes = []
     for q, v in shown.items():
         if q == "weights":
-            blocks += [(q, "heatmap", max(1.6, 0.09 * v.shape[1])), (q, "lines", 1.6)]
+            groups = synapse_groups(synapse_labels(generator, v.shape[1]))
+            blocks += [(q, f"heatmap:{post}", 0.3 + 0.16 * len(rows))
+                       for post, rows in groups.items()]
+            if np.ptp(v, axis=0).max() > 1e-9:
+                blocks.append((q, "lines", 1.6))
+            else:
+                notes.append("no synaptic strength changed during this episode")
         elif v.shape[1] > MAX_PANELS:
             blocks.append((q, "heatmap", max(1.6, 0.09 * v.shape[1])))
         else:
             blocks += [(q, f"panel{i}", 0.75) for i in range(v.shape[1])]
-    if floor is not None:
+    if floor is not None and np.ptp(floor) > 0:
         blocks.append(("floor", "panel0", 0.6))
     heights = [h for _, _, h in blocks]
     fig, axes = plt.subplots(
-        len(blocks), 1, figsize=(9, 0.8 + sum(heights)), sharex=True, squeeze=False,
+        len(blocks), 1, figsize=(9, 1.0 + sum(heights)), sharex=True, squeeze=False,
         gridspec_kw={"height_ratios": heights},
     )
     steps = next(iter(shown.values())).shape[0]
     t = np.arange(steps) * dt  # as episode.csv and activity.png: row k at k·dt
     cmap = plt.get_cmap("tab10")
     colour = 0
+    first_map = True
     for ax, (q, kind, _) in zip(axes[:, 0], blocks, strict=True):
         if q == "floor":
             assert floor is not None
-            _panel(ax, t, floor, "F", "#555555", _panel_limits(floor))
+            _panel(ax, t, floor, "F\n(floor)", "#555555", _panel_limits(floor))
+        elif kind.startswith("heatmap:"):
+            post = kind.split(":", 1)[1]
+            labels = synapse_labels(generator, shown[q].shape[1])
+            rows = synapse_groups(labels)[post]
+            _heatmap(fig, ax, t, shown[q], q, generator, rows=rows,
+                     names=[labels[k].split("→")[0] for k in rows],
+                     ylabel=f"synapses\ninto {post},\nfrom", colourbar=first_map)
+            first_map = False
         elif kind == "heatmap":
             _heatmap(fig, ax, t, shown[q], q, generator)
         elif kind == "lines":
@@ -123,10 +142,12 @@ def trace_png(
         else:
             i = int(kind[5:])
             label = neuron_labels(generator, q, shown[q].shape[1])[i]
-            _panel(ax, t, shown[q][:, i], label, cmap(colour % 10), _panel_limits(shown[q]))
+            _panel(ax, t, shown[q][:, i], f"{label}\n({q})", cmap(colour % 10),
+                   _panel_limits(shown[q]))
             colour += 1
     axes[-1, 0].set_xlabel("time (s)")
-    axes[0, 0].set_title(title or "internal state over time")
+    heading = title or "internal state over time"
+    axes[0, 0].set_title("\n".join([heading, *notes]), fontsize=10)
     return save_figure(fig, path)
 
 
@@ -140,23 +161,42 @@ def _panel(ax: plt.Axes, t: np.ndarray, y: np.ndarray, label: str, colour: objec
 
 
 def _heatmap(fig: plt.Figure, ax: plt.Axes, t: np.ndarray, values: np.ndarray, quantity: str,
-             generator: Generator) -> None:
-    n = values.shape[1]
+             generator: Generator, rows: Sequence[int] | None = None,
+             names: Sequence[str] | None = None, ylabel: str | None = None,
+             colourbar: bool = True) -> None:
+    """``values`` (steps, n) as rows × time; ``rows`` picks some of them (one postsynaptic
+    neuron's synapses), on the colour scale of all of them."""
     bounded = float(values.min()) >= 0.0 and float(values.max()) <= 1.0
+    lo, hi = (0.0, 1.0) if bounded else (float(values.min()), float(values.max()))
+    picked = values if rows is None else values[:, list(rows)]
+    n = picked.shape[1]
     half = (t[1] - t[0]) / 2 if len(t) > 1 else 0.5
     image = ax.imshow(
-        values.T, aspect="auto", origin="upper", interpolation="nearest", cmap="viridis",
+        picked.T, aspect="auto", origin="upper", interpolation="nearest", cmap="viridis",
         extent=(t[0] - half, t[-1] + half, n - 0.5, -0.5),  # the first synapse on top
-        vmin=0.0 if bounded else None, vmax=1.0 if bounded else None,
+        vmin=lo, vmax=hi,
     )
-    labels = (synapse_labels(generator, n) if quantity == "weights"
-              else neuron_labels(generator, quantity, n))
+    if names is None:
+        names = (synapse_labels(generator, n) if quantity == "weights"
+                 else neuron_labels(generator, quantity, n))
     every = max(1, int(np.ceil(n / 30)))
-    ax.set_yticks(range(0, n, every), labels[::every], fontsize=5)
-    ax.set_ylabel("synapse" if quantity == "weights" else quantity, fontsize=8)
-    # the colour bar in an inset, so this axis keeps the width of the panels it shares x with
-    fig.colorbar(image, cax=ax.inset_axes((1.01, 0.0, 0.015, 1.0)),
-                 label="strength" if quantity == "weights" else quantity)
+    ax.set_yticks(range(0, n, every), list(names)[::every], fontsize=7)
+    ax.set_ylabel(ylabel or ("synapse" if quantity == "weights" else quantity), fontsize=8,
+                  rotation=0, ha="right", va="center")
+    if colourbar:
+        # in an inset, so this axis keeps the width of the panels it shares x with
+        fig.colorbar(image, cax=ax.inset_axes((1.01, 0.0, 0.015, 1.0)),
+                     label="strength" if quantity == "weights" else quantity)
+
+
+def synapse_groups(labels: Sequence[str]) -> dict[str, list[int]]:
+    """Synapse indices by postsynaptic unit, from ``pre→post`` labels (``s<k>`` labels, whose
+    layout is unknown, form one group ``all``)."""
+    groups: dict[str, list[int]] = {}
+    for k, label in enumerate(labels):
+        post = label.split("→")[1] if "→" in label else "all"
+        groups.setdefault(post, []).append(k)
+    return groups
 
 
 def _lines(ax: plt.Axes, t: np.ndarray, values: np.ndarray, labels: Sequence[str]) -> None:
@@ -164,6 +204,7 @@ def _lines(ax: plt.Axes, t: np.ndarray, values: np.ndarray, labels: Sequence[str
     for k in np.argsort(-change, kind="stable")[:CHANGING_LINES]:
         ax.plot(t, values[:, k], lw=1.0, label=labels[k])
     ax.set_ylim(*_panel_limits(values))
-    ax.set_ylabel("strength\n(most\nchanging)", rotation=0, ha="right", va="center", fontsize=7)
+    ax.set_ylabel(f"strength of\nthe {min(CHANGING_LINES, values.shape[1])} most\nchanging",
+                  rotation=0, ha="right", va="center", fontsize=7)
     ax.legend(loc="center left", bbox_to_anchor=(1.0, 0.5), fontsize=6, frameon=False)
     ax.tick_params(labelsize=7)

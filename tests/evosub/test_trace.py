@@ -202,3 +202,15 @@ def test_trace_png_refuses_an_empty_figure_and_adds_the_floor_panel(tmp_path):
     floored = trace_png(tmp_path / "floor.png", gen, {"activation": act}, 0.5,
                         floor=(np.arange(40) > 20).astype(float))
     assert mpimg.imread(floored).shape[0] > mpimg.imread(plain).shape[0]
+
+
+def test_synapses_are_grouped_by_the_neuron_they_feed():
+    from evosub.plots.trace import synapse_groups, synapse_labels
+    from evosub.spec.experiment import load_experiment
+
+    generator = load_experiment("plastic_corridor").make_controller().modules[0].generator
+    labels = synapse_labels(generator, generator.n_syn)
+    groups = synapse_groups(labels)
+    assert list(groups) == ["H0", "M0", "M1"] and [len(g) for g in groups.values()] == [9, 9, 9]
+    assert all(labels[k].endswith(f"→{post}") for post, rows in groups.items() for k in rows)
+    assert synapse_groups(["s00", "s01"]) == {"all": [0, 1]}
