@@ -16,7 +16,7 @@ $(STAMP): $(BIN)/python pyproject.toml
 
 install: $(STAMP)
 
-# Evolve seed 003's recharge architecture (stage 1, R1) on a small budget (half the
+# Evolve the evolution-and-learning chapter's recharge architecture (stage 1, R1) on a small budget (half the
 # seed's generations; under a minute here on the kinematic engine), then replay the champion
 # in pybullet and draw its graph.
 run: install

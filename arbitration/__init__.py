@@ -1,4 +1,5 @@
-"""Inhibition graph, arbitration rule, time slices and the ``Controller`` (seed 003 §1.5).
+"""Inhibition graph, arbitration rule, time slices and the ``Controller`` (the
+evolution-and-learning chapter §1.5).
 
 Pure numpy + networkx on top of :mod:`evosub.behaviours`: embeddable without a simulator.
 The rule is documented in :mod:`evosub.arbitration.arbitrate` and ``docs/arbitration.md``.

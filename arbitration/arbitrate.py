@@ -1,4 +1,5 @@
-"""The arbitration rule: who drives which actuator this step (DESIGN §2, seed 003 §1.5).
+"""The arbitration rule: who drives which actuator this step (docs/architecture.md, "Concepts", the
+evolution-and-learning chapter §1.5).
 
 Semantics, for one batch entry (everything below is vectorised over the batch axis):
 

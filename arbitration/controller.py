@@ -13,7 +13,8 @@ One control step (``step(obs)``):
    the winner deferred or produced a non-finite row, else its default (wheels stop, gripper
    hold).
 
-Weighted links (seed 003 footnote 8): with ``weighted=True`` the link matrix is float,
+Weighted links (the evolution-and-learning chapter, footnote 8): with ``weighted=True`` the link
+matrix is float,
 ``w[a, b]`` the strength of a's influence on b (negative inhibits, positive excites); b's
 activation becomes ``sigmoid(logit(level_b) + Σ_a w[a, b] · active_a(t−1))`` — the
 architecture is then a recurrent network — and arbitration uses no suppression edges:

@@ -1,6 +1,7 @@
 """Time slices: a winner keeps its resource for a minimum number of control steps.
 
-Seed 003: "The module winning this competition will access the motor resources and
+The evolution-and-learning chapter: "The module winning this competition will access the motor
+resources and
 control the robot for a certain time slice." Rule, per entry and resource: if the current
 holder is still active and has held the resource for fewer than its ``time_slice`` steps,
 it keeps it — whatever the fresh arbitration says (inhibition included); otherwise the

@@ -1,4 +1,5 @@
-"""Behaviour modules: activation network + behaviour generator (seed 003 fig. 1.15).
+"""Behaviour modules: activation network + behaviour generator (the evolution-and-learning chapter
+fig. 1.15).
 
 The embeddable runtime: numpy only, batched over a leading axis P. See
 :mod:`evosub.behaviours.module` for the two-phase step protocol a Controller drives, and

@@ -1,6 +1,7 @@
 """The activation network: does a module want control this step?
 
-Seed 003 fig. 1.15: a small network over the module's inputs (and its own previous
+The evolution-and-learning chapter fig. 1.15: a small network over the module's inputs (and its own
+previous
 activation) giving a level in [0, 1]; the module is active above 0.5. Its weights are genes,
 one flat vector per batch entry, so a whole population steps as one numpy computation.
 """

@@ -1,7 +1,8 @@
 """Channel names, widths, actuator resources and the Khepera sensor geometry.
 
 Everything a controller reads or writes is a named float channel of shape ``(P, width)``
-(DESIGN §2). The simulator side produces and consumes exactly these names, so they live in
+(docs/architecture.md, "Concepts"). The simulator side produces and consumes exactly these names,
+so they live in
 one place. Tables are read-only mappings: nothing here is module-level mutable state.
 """
 

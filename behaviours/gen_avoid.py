@@ -1,4 +1,5 @@
-"""Obstacle avoidance that learns during life (seed 003 §1.5.1, fig. 1.17).
+"""Obstacle avoidance that learns during life (the evolution-and-learning chapter §1.5.1, fig.
+1.17).
 
 An adaptive network maps the 8 IR activations to one of four actions (forward, turn
 left, turn right, back). Its local policy is to minimise the proximity activation: after an

@@ -1,4 +1,4 @@
-"""Continuous-time recurrent neural network (seed 004 §2, eq. 1–2) as a behaviour generator.
+"""Continuous-time recurrent neural network (the CTRNN paper §2, eq. 1–2) as a behaviour generator.
 
 ``N`` fully interconnected neurons (hidden first, then the motor neurons) plus sensory synapses:
 
@@ -9,7 +9,8 @@ integrated by forward Euler (seed: Δt = 1, γ(0) = 0). Each control step first 
 states with the current sensor values, then reads the motor neurons' new activations, scaled
 linearly from [0, 1] to ``motor_range``.
 
-Reset semantics (seed 004: "re-initialized between epochs but *not* between trials"): with the
+Reset semantics (the CTRNN paper: "re-initialized between epochs but *not* between trials"): with
+the
 default ``reset_on="epoch"`` the states return to their initial values on a ``reset(…,
 scope="epoch")`` only; a ``reset(…, scope="episode")`` at a trial start keeps them, except for
 entries whose genes were replaced since their last reset (a new individual). The episode runner
@@ -21,7 +22,7 @@ Stability: forward Euler of ``dγ/dt = (−γ + u)/τ`` gives ``γ ← (1 − Δ
 sign flipping; for ``1 < Δt/τ < 2`` it oscillates, for ``≥ 2`` it diverges. The seed's
 T-maze quotes τ ∈ [0, 50], where τ < Δt would break this, so the time constants actually used
 are ``max(τ, Δt)``: a neuron can at most be fully reactive (γ = u each step), never unstable.
-The default τ range is [1, 70] (seed 004 §2); pass ``tau_range=(1, 50)`` for the T-maze.
+The default τ range is [1, 70] (the CTRNN paper §2); pass ``tau_range=(1, 50)`` for the T-maze.
 """
 
 from __future__ import annotations
@@ -41,25 +42,25 @@ class CTRNNGenerator(Generator):
     """A batched CTRNN with per-entry neuron states.
 
     Args:
-        inputs: Channel specs of the sensory receptors, concatenated (seed 004 §3:
+        inputs: Channel specs of the sensory receptors, concatenated (the CTRNN paper §3:
             ``["light[6:8]", "camera", "floor"]``; T-maze: ``["ir", "floor"]`` with pairs).
         input_groups: Optional receptor definition: each receptor is the mean of these column
             indices of the concatenated inputs (T-maze: the 8 IR "paired two by two").
         n_hidden: Hidden neurons (seed: 4).
         drives: The resource the motor neurons command (``"wheels"``).
-        shared_motor: One motor neuron driving every component (seed 004 §3's robot on a
+        shared_motor: One motor neuron driving every component (the CTRNN paper §3's robot on a
             line); else one motor neuron per component (T-maze: 2).
         motor_range: Linear image of the motor activation's [0, 1] (seed: [−10, 10] speed
             units for the line robot; commands are clipped to the resource range afterwards,
             so use the body's speed scale to map them to wheel fractions).
         dt: Euler step Δt (seed: 1).
-        tau_range, theta_range, weight_range: Decoded ranges of τ, θ and w (seed 004 §2).
+        tau_range, theta_range, weight_range: Decoded ranges of τ, θ and w (the CTRNN paper §2).
         bits: Bits per parameter (seed: 5, linear in range); ``None`` = experiment default.
-        reset_on: ``"epoch"`` (seed 004) or ``"episode"``; see the module docstring.
+        reset_on: ``"epoch"`` (the CTRNN paper) or ``"episode"``; see the module docstring.
         initial_state: Initial γ of every neuron (default all 0, as in the seed).
         channel_widths: Widths of non-standard input channels (e.g. ``camera``).
 
-    Genes per neuron, neuron by neuron (seed 004 fig. 3): ``τ, θ, w_i1 … w_iN`` (from the
+    Genes per neuron, neuron by neuron (the CTRNN paper fig. 3): ``τ, θ, w_i1 … w_iN`` (from the
     neurons), ``w_i(N+1) … w_i(N+S)`` (from the receptors) — 13 per neuron for 5 neurons and
     6 receptors, 325 bits at 5 bits each.
     """
@@ -151,7 +152,7 @@ class CTRNNGenerator(Generator):
 
         Args:
             values: ``(N,)`` or ``(P, N)`` initial states; with ``neuron`` given, ``()`` or
-                ``(P,)`` values for that neuron only (the others keep theirs) — the seed 004
+                ``(P,)`` values for that neuron only (the others keep theirs) — the CTRNN paper
                 §4.1 analysis sweeps H2's initial state from −2.5 to 2.5 this way.
             neuron: Index of the neuron (hidden neurons first, then the motors).
         """
@@ -188,7 +189,8 @@ class CTRNNGenerator(Generator):
         return np.broadcast_to(self.theta, self.state.shape)[m]
 
     def trace(self) -> dict[str, np.ndarray]:
-        """Copies of the neuron states γ and activations A, ``(P, N)`` each (seed 004 fig. 12)."""
+        """Copies of the neuron states γ and activations A, ``(P, N)`` each (the CTRNN paper fig.
+        12)."""
         return {"state": self.state.copy(), "activation": self.activation.copy()}
 
     # ------------------------------------------------------------------ step

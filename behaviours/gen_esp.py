@@ -1,18 +1,21 @@
-"""The ESP network of seed 000 as a behaviour generator.
+"""The ESP network of the ESP robots paper as a behaviour generator.
 
 Inputs (sensors, plus the memory outputs of the previous step) and a bias of 1 feed ``H``
-hidden neurons; each hidden neuron "combines these values through simple summation" (seed 000;
+hidden neurons; each hidden neuron "combines these values through simple summation" (the ESP robots
+paper;
 ``hidden_activation="linear"``) and its output, times its output weights, reaches every output
 unit; a hidden-layer bias unit (constant 1) has output weights too. The outputs form *heads*:
 
 * a choice head ``{"name": "steer", "choices": [-15, -5, 0, 5, 15]}`` has one output unit per
-  choice and is decoded by argmax into the chosen value (seed 000: 5 steering angles, 3 speeds);
+  choice and is decoded by argmax into the chosen value (the ESP robots paper: 5 steering angles, 3
+  speeds);
 * a continuous head ``{"name": "force", "size": 1}`` passes its units through
   ``output_activation`` (pole balancing: one force output in [−1, 1] with ``"tanh"``);
 
 followed by ``n_memory`` memory outputs, capped to ±``memory_cap`` (seed: 10) and fed back as
 inputs at the next step. The decoded head values are the commanded *motor state*; the actual
-state moves ``motor_response`` of the way toward it each step (seed 000: half-way, 0.5; 1.0 is
+state moves ``motor_response`` of the way toward it each step (the ESP robots paper: half-way, 0.5;
+1.0 is
 instantaneous). Every head's current state is published as a signal of the same name.
 
 ``wheels`` maps the head states to the wheels resource: ``"direct"`` (the heads' values are
@@ -24,7 +27,8 @@ reads ``force``).
 
 Genes: one chromosome per hidden neuron — its input weights (sensors, then memory), its
 input-bias weight, its output weights (heads' units in order, then memory) — then the hidden
-bias unit's output weights (seed 000: 6 × 37 + 10). :meth:`ESPGenerator.esp_segments` gives
+bias unit's output weights (the ESP robots paper: 6 × 37 + 10). :meth:`ESPGenerator.esp_segments`
+gives
 the chromosome lengths for :class:`evosub.evolution.esp.ESP`. State (memory and motor state)
 resets every episode.
 """
@@ -47,7 +51,7 @@ SEED000_HEADS: tuple[dict[str, Any], ...] = (
     {"name": "steer", "choices": [-15.0, -5.0, 0.0, 5.0, 15.0]},
     {"name": "speed", "choices": [0.02, 0.1, 0.5]},
 )
-"""Seed 000's output commands: steering angles (degrees, + left) and speeds (m/s)."""
+"""The ESP robots paper's output commands: steering angles (degrees, + left) and speeds (m/s)."""
 
 
 def _activate(x: np.ndarray, kind: str) -> np.ndarray:
@@ -74,17 +78,20 @@ class ESPGenerator(Generator):
 
     Args:
         inputs: Channel specs of the sensors.
-        n_hidden: Hidden neurons, one ESP sub-population each (seed 000: 6).
-        heads: Output heads (see the module docstring); default seed 000's steer and speed.
-        n_memory: Memory outputs fed back as inputs (seed 000: 2).
-        memory_cap: Memory outputs are clipped to ±this (seed 000: 10).
-        hidden_activation: ``"linear"`` (seed 000's summation), ``"sigmoid"`` or ``"tanh"``.
+        n_hidden: Hidden neurons, one ESP sub-population each (the ESP robots paper: 6).
+        heads: Output heads (see the module docstring); default the ESP robots paper's steer and
+        speed.
+        n_memory: Memory outputs fed back as inputs (the ESP robots paper: 2).
+        memory_cap: Memory outputs are clipped to ±this (the ESP robots paper: 10).
+        hidden_activation: ``"linear"`` (the ESP robots paper's summation), ``"sigmoid"`` or
+        ``"tanh"``.
         output_activation: Applied to continuous heads' units.
-        hidden_bias: Whether a bias unit feeds the outputs (seed 000's seventh sub-population).
+        hidden_bias: Whether a bias unit feeds the outputs (the ESP robots paper's seventh
+        sub-population).
         wheels: ``"steer_speed"``, ``"direct"`` or ``None``.
         turn_gain: ``g`` of the ``steer_speed`` mapping.
         motor_response: Fraction of the way to the command the motor state moves per step.
-        weight_range: Range of every weight (seed 000: capped to [−1, 1]).
+        weight_range: Range of every weight (the ESP robots paper: capped to [−1, 1]).
         channel_widths: Widths of non-standard input channels.
     """
 

@@ -1,4 +1,5 @@
-"""Object grasp and release (seed 003 §1.5.1), scripted batched state machines.
+"""Object grasp and release (the evolution-and-learning chapter §1.5.1), scripted batched state
+machines.
 
 Gripper commands are targets: ``[arm, fingers]`` with arm 0 = up … 1 = lowered and fingers
 0 = open … 1 = closed. Phases that wait for the gripper advance when ``gripper_state``

@@ -1,4 +1,4 @@
-"""Object identification by exploration (seed 003 §1.5.1, fig. 1.19–1.21).
+"""Object identification by exploration (the evolution-and-learning chapter §1.5.1, fig. 1.19–1.21).
 
 "If some sensors are active, it formulates a hypothesis on the object type; then, it moves
 the robot toward the direction of the population vector resulting from the sensor activity

@@ -1,4 +1,5 @@
-"""Generators of the stage-1 locomotion presets of seed 003 §1.5.1 (wander, follow_light).
+"""Generators of the stage-1 locomotion presets of the evolution-and-learning chapter §1.5.1
+(wander, follow_light).
 
 Recharge needs no generator of its own: it is :class:`~evosub.behaviours.FreezeGenerator`
 with a charging latch (see :mod:`evosub.behaviours.presets`).
@@ -32,7 +33,8 @@ class AdaptiveWanderGenerator(Generator):
     """A small ir → wheels network that learns during life to go straight and fast.
 
     Local reinforcement from information the module has: the reward of the last executed
-    command is ``V (1 − √Δv) (1 − max ir)`` measured on the next step (seed 003 §1.3's
+    command is ``V (1 − √Δv) (1 − max ir)`` measured on the next step (the evolution-and-learning
+    chapter §1.3's
     fitness as a local signal), with ``V = (l + r)/2`` and ``Δv = |l − r| / 2``. The
     policy is Gaussian around ``tanh(W·[ir, 1])``; learning is REINFORCE with a running
     baseline. Exploration noise comes from the per-entry streams.

@@ -1,13 +1,16 @@
-"""Plastic, noisy and genetically fixed synapses: seed 003 §1.3 and Table 1.1 as a generator.
+"""Plastic, noisy and genetically fixed synapses: the evolution-and-learning chapter §1.3 and Table
+1.1 as a generator.
 
-Architecture (seed 003 §1.3, fig. 1.7): ``n_hidden`` hidden neurons (seed: 1) and two motor
+Architecture (the evolution-and-learning chapter §1.3, fig. 1.7): ``n_hidden`` hidden neurons
+(seed: 1) and two motor
 neurons; every neuron receives a synapse from every input, and from every hidden neuron (a
 hidden neuron sees the hidden layer's previous output, a motor neuron its current one) — 3 × 9
 = 27 synapses for 8 IR. ``recurrent_outputs`` adds synapses from the previous motor outputs to
-the motor neurons (seed 003 §1.4's perceptrons, ``n_hidden=0``).
+the motor neurons (the evolution-and-learning chapter §1.4's perceptrons, ``n_hidden=0``).
 
 Activation. Every synapse has a sign ``s`` (excitatory +1 / inhibitory −1) and a strength
-``w ∈ [0, 1]``. With ``two_component=True`` (seed 003 §1.3) a synapse is *driving* or
+``w ∈ [0, 1]``. With ``two_component=True`` (the evolution-and-learning chapter §1.3) a synapse
+is *driving* or
 *modulatory*; per neuron ``D = Σ_driving s·w·x`` and ``M = Σ_modulatory s·w·x`` combine as
 
     y = σ(A),  A = ½ · D · (1 + exp(2·D·M))
@@ -25,7 +28,8 @@ Synapse conditions (``synapse``):
   §1.3: {0, 0.3, 0.7, 1.0}; §1.4: {0, 0.337, 0.667, 1.0}); strengths drawn uniformly in
   ``initial_weights`` ([0, 0.1]) at every reset from the entry's own random stream, then after
   each step ``w ← clip(w + η Δw, 0, 1)`` with x the presynaptic and y the postsynaptic
-  activity of that step and the Floreano–Urzelai rules (DESIGN §5):
+  activity of that step and Floreano and Urzelai's Hebbian rules, which the
+  evolution-and-learning chapter uses:
   plain ``(1−w)xy``; postsynaptic ``w(−1+x)y + (1−w)xy``; presynaptic ``wx(−1+y) + (1−w)xy``;
   covariance ``(1−w)F`` if ``F > 0`` else ``wF``, ``F = tanh(4(1−|x−y|) − 2)``.
 * ``"genetic"`` (condition 1): strength from 4 bits in [0, 1]; nothing changes during life.
@@ -66,11 +70,12 @@ def hebb_delta(rule: np.ndarray, w: np.ndarray, x: np.ndarray, y: np.ndarray) ->
 
 
 class PlasticGenerator(Generator):
-    """Seed 003's three-neuron plastic network (and its Table 1.1 variants), batched.
+    """The evolution-and-learning chapter's three-neuron plastic network (and its Table 1.1
+    variants), batched.
 
     Args:
         inputs: Channel specs of the inputs (seed: ``["ir"]``), each in [0, 1].
-        n_hidden: Hidden neurons (seed 003 §1.3: 1; §1.4: 0).
+        n_hidden: Hidden neurons (the evolution-and-learning chapter §1.3: 1; §1.4: 0).
         synapse: ``"hebb"``, ``"genetic"`` or ``"noise"`` (see the module docstring).
         two_component: Driving/modulatory synapses (§1.3) or driving only (§1.4).
         recurrent_outputs: Previous motor outputs feed the motor neurons (§1.4).
@@ -78,7 +83,8 @@ class PlasticGenerator(Generator):
         noise_levels: Noise half-widths indexed by the 2-bit noise gene.
         initial_weights: Range of the random strengths at reset (hebb).
         reset_on: When strengths and previous outputs re-initialise (default every episode).
-        gene_order: ``"synapse"`` (each synapse's genes together, as on seed 003's
+        gene_order: ``"synapse"`` (each synapse's genes together, as on the evolution-and-learning
+        chapter's
             chromosome) or ``"field"``.
         channel_widths: Widths of non-standard input channels.
     """
@@ -210,7 +216,8 @@ class PlasticGenerator(Generator):
     def trace(self) -> dict[str, np.ndarray]:
         """Strengths ``w ∈ [0, 1]`` used in the last step ``(P, n_syn)``; outputs ``(P, post)``.
 
-        Unsigned, as seed 003 fig. 1.9 plots them: the sign is a gene (``self.sign``) and never
+        Unsigned, as the evolution-and-learning chapter fig. 1.9 plots them: the sign is a gene
+        (``self.sign``) and never
         changes, so per-step columns of it would say nothing.
         """
         return {"weights": self.effective.copy(), "outputs": self.outputs.copy()}

@@ -5,7 +5,7 @@ the smallest one that the flat controllers of the seeds also fit:
 
 * ESP network / perceptron: ``n_params`` genes, ``set_params``, stateless ``__call__``.
 * CTRNN: neuron states ``(P, N)`` reset per ``"epoch"`` but kept across the trials of an
-  epoch (seed 004) — ``reset(mask, rng, scope)`` lets it tell the two apart.
+  epoch (the CTRNN paper) — ``reset(mask, rng, scope)`` lets it tell the two apart.
 * Plastic Hebbian network: per-entry weights ``(P, post, pre)`` re-initialised from genes at
   ``reset`` and changed during ``__call__``.
 * Local learners (avoid, identify): per-entry weights that persist through an episode,
@@ -32,7 +32,7 @@ from evosub.behaviours.streams import EntryRandom, RngLike
 
 Scope = Literal["episode", "epoch"]
 """Reset granularity: an *epoch* groups several episodes (trials); generators that keep
-state across trials (seed 004's CTRNN) reset it on ``"epoch"`` only."""
+state across trials (the CTRNN paper's CTRNN) reset it on ``"epoch"`` only."""
 
 
 @dataclass(slots=True)
@@ -154,7 +154,8 @@ class Generator(Configurable):
         """Optional hook: internal state after the last step, for ``evosub replay --trace``.
 
         Evolved networks are judged by what they do, but understanding *how* needs their
-        inside over time (seed 004 fig. 12's neuron activities, seed 003 fig. 1.9's synaptic
+        inside over time (the CTRNN paper fig. 12's neuron activities, the evolution-and-learning
+        chapter fig. 1.9's synaptic
         strengths). Return copies of batch-first arrays ``(P, n)`` named by quantity
         (``"activation"``, ``"state"``, ``"weights"``, …); keep the names and widths fixed
         through an episode. ``{}`` (the default) means nothing worth tracing.
@@ -229,13 +230,15 @@ class PerceptronGenerator(Generator):
     [−1, 1]; gripper and signals [0, 1]). The transfer function ``f``:
 
     * ``"sigmoid"`` (default): ``low + (high − low) · sigmoid(net)``;
-    * ``"linear"``: the bounded (saturating) linear function of seed 002 fig. 5,
+    * ``"linear"``: the bounded (saturating) linear function of the generality paper fig. 5,
       ``clip(net, low, high)`` — the motors' mechanical limits, with no squashing inside them.
 
-    With ``recurrent=True`` the previous outputs feed back as inputs (seed 003 §1.4's
+    With ``recurrent=True`` the previous outputs feed back as inputs (the evolution-and-learning
+    chapter §1.4's
     perceptrons with recurrent outputs). Genes, per batch entry: weights row by row (one row
     per output), each row the inputs, then the recurrent outputs, then the bias — for seed
-    002's 8 IR → 2 wheels that is its eq. 2 order, 18 weights. ``weight_range`` (seed 002:
+    002's 8 IR → 2 wheels that is its eq. 2 order, 18 weights. ``weight_range`` (the generality
+    paper:
     [−1, 1]) is declared in :meth:`gene_spec`; ``None`` leaves the range to the experiment.
     """
 

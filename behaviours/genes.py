@@ -1,7 +1,8 @@
 """Gene layout of a generator: what each of its ``n_params`` genes means and how it is encoded.
 
 A flat controller's genes are not all alike: a CTRNN's time constants live in [1, 70] and its
-weights in [−5, 5] (seed 004), a plastic synapse is a handful of 1- and 2-bit fields (seed 003
+weights in [−5, 5] (the CTRNN paper), a plastic synapse is a handful of 1- and 2-bit fields (the
+evolution-and-learning chapter
 Table 1.1). ``Generator.gene_spec()`` describes this as an ordered list of :class:`GeneBlock`
 whose counts add up to ``n_params``; ``set_params`` receives the *decoded* values in exactly that
 order. The genome glue turns the blocks into genome segments ``<module>.generator.<block>`` with

@@ -1,6 +1,7 @@
 """Population vectors and differential-drive steering, shared by the stock modules.
 
-Seed 003 steers several modules "in the direction of the population vector resulting from
+The evolution-and-learning chapter steers several modules "in the direction of the population
+vector resulting from
 the activity of all sensors": the sum of the sensors' unit vectors weighted by reading.
 """
 

@@ -20,7 +20,8 @@ from evosub.behaviours.generators import Generator
 class Latch:
     """What keeps a module's activation up, or down, besides its network: the stock latches.
 
-    A behaviour started is a behaviour finished (seed 003 §1.5.1: recharge "until full",
+    A behaviour started is a behaviour finished (the evolution-and-learning chapter §1.5.1:
+    recharge "until full",
     a grasp not dropped halfway). Applied after the network, in this order:
 
     1. where *held*, the level is at least ``latch_level`` — ``hold="busy"``: the

@@ -1,6 +1,7 @@
 """Performance indicators and learning switches for the local learners.
 
-Seed 003 (fig. 1.17, 1.19): reinforcement values ±1 averaged over a moving window of 30
+The evolution-and-learning chapter (fig. 1.17, 1.19): reinforcement values ±1 averaged over a
+moving window of 30
 are each adaptive module's performance indicator; learning can be stopped once a module is
 trained and is "locally and automatically resumed ... if the performance indicators reached
 a critical level". Both pieces are per batch entry and vectorised.

@@ -1,4 +1,5 @@
-"""``Module`` = activation network + behaviour generator (seed 003 fig. 1.15).
+"""``Module`` = activation network + behaviour generator (the evolution-and-learning chapter fig.
+1.15).
 
 The step protocol is split in two phases because arbitration sits between them:
 
@@ -214,7 +215,8 @@ class Module(Configurable):
     ) -> np.ndarray:
         """Phase 1: the activation level ``(P,)``, finite, in [0, 1].
 
-        ``extra_net`` is added to the level's logit (weighted links, seed 003 footnote 8).
+        ``extra_net`` is added to the level's logit (weighted links, the evolution-and-learning
+        chapter footnote 8).
         The result is also remembered as the "previous activation" for the next step.
         """
         self._require_batch()

@@ -1,4 +1,5 @@
-"""The stock modules of seed 003 §1.5.1 as presets of the generic :class:`Module`.
+"""The stock modules of the evolution-and-learning chapter §1.5.1 as presets of the generic
+:class:`Module`.
 
 A preset is data: the generator (a :data:`~evosub.behaviours.registry.STOCK_GENERATORS`
 name), what the activation network reads, the latch, defaults and hand-set genes. Calling
@@ -237,7 +238,8 @@ STOCK_MODULES: Registry[Callable[..., Module]] = Registry(
         "module": Module,
     },
 )
-"""The seven stock modules of seed 003 §1.5.1, plus the generic ``module`` (any generator)."""
+"""The seven stock modules of the evolution-and-learning chapter §1.5.1, plus the generic
+``module`` (any generator)."""
 
 
 def module_factory(name: str) -> Callable[..., Module]:

@@ -1,4 +1,5 @@
-"""The stock generators, found by name (DESIGN §6); the stock modules are in
+"""The stock generators, found by name (docs/architecture.md, "Conventions"); the stock modules are
+in
 :mod:`evosub.behaviours.presets`, which builds them from these.
 
 User classes are referred to as ``"package.module:Class"`` and imported on demand.

@@ -1,7 +1,8 @@
 """Per-batch-entry random streams, vectorised over the batch.
 
 A batch steps individuals × trials in lockstep, and an individual's episode must be
-bit-identical whatever the batch size or its place in the batch (DESIGN §3). One
+bit-identical whatever the batch size or its place in the batch (docs/architecture.md,
+"Performance"). One
 ``numpy.random.Generator`` drawing ``(P,)`` values per step would break that: entry ``p``
 would see different numbers in a batch of 8 than alone. A Python loop over ``P`` generators
 per step would be slow. So each entry gets a 64-bit key drawn *once, at reset,* from the

@@ -5,8 +5,8 @@ loop makes exactly the pybullet calls ``BulletWorld.step`` makes per robot — s
 the three planar joints, step the physics ``substeps`` times, read the joint
 states, cast the same rays, list the contacts — with the ray end points
 computed in plain Python, and nothing else. The ratio of the two rates is the
-price of the framework (sensor models, zones, battery, batching); DESIGN §3
-asks for at least 0.75. Memory is the resident set size before and after
+price of the framework (sensor models, zones, battery, batching); it must be
+at least 0.75. Memory is the resident set size before and after
 1,000 episode resets, which must stay flat.
 """
 

@@ -6,7 +6,7 @@ name in :data:`OPTIMISERS`; selection schemes in :data:`SELECTIONS`, fitness red
 
 Imports numpy, the standard library, :mod:`evosub.genomes` and the stdlib-only leaf
 :mod:`evosub.registry` only, so the evolution loop can be driven by any simulator or evaluation
-backend (DESIGN.md §1).
+backend (docs/architecture.md, "Folders").
 """
 
 from .aggregate import AGGREGATIONS, aggregate_fitness, reduce_fitness

@@ -1,6 +1,7 @@
-"""Fitness aggregation over trials and environments (seed 002 §4).
+"""Fitness aggregation over trials and environments (the generality paper §4).
 
-Seed 002 trains one controller in eight environments and compares two fitness definitions: the
+The generality paper trains one controller in eight environments and compares two fitness
+definitions: the
 mean over environments, which lets evolution sacrifice one environment for the others, and the
 worst case, which yields more generic controllers. Trials (repeated episodes with different seeds)
 are reduced first, then environments.
@@ -21,7 +22,7 @@ from evosub.registry import Registry
 from .lookup import lookup
 
 #: Reductions by name. "worst" is the minimum because fitness is maximised; "sum" adds episodes
-#: up where the seed's fitness is a count over all of them (seed 004 §4: trials ended on the
+#: up where the seed's fitness is a count over all of them (the CTRNN paper §4: trials ended on the
 #: reward, out of 20 over 4 epochs).
 AGGREGATIONS: Registry[Callable[..., np.ndarray]] = Registry("fitness aggregation", {
     "mean": np.mean,

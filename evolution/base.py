@@ -8,7 +8,8 @@ learns (``_learn``) and what else its state holds:
 * the order — ``ask`` twice, or ``tell`` without an ``ask``, raises :class:`RuntimeError`;
 * the told fitness — checked for shape, non-finite values replaced by the worst fitness of the
   generation, counted and logged (:func:`~evosub.evolution.stats.sanitise_fitness`) before any
-  subclass sees them, so a failed evaluation never reaches selection (DESIGN.md §4);
+  subclass sees them, so a failed evaluation never reaches selection (docs/architecture.md, "Files
+  and reliability");
 * the best individual ever told, :class:`BestEver` (not :class:`evosub.champion.Champion`,
   which is a run folder's champion with its experiment and controller);
 * ``state_dict()`` / ``load_state_dict()`` — JSON-able values plus float64 arrays for an NPZ

@@ -1,6 +1,7 @@
-"""Enforced Sub-Populations (ESP) as an ask/tell optimiser, as seed 000 describes it.
+"""Enforced Sub-Populations (ESP) as an ask/tell optimiser, as the ESP robots paper describes it.
 
-ESP (Gomez & Miikkulainen 1999; seed 000) does not evolve whole networks: each hidden neuron's
+ESP (Gomez & Miikkulainen 1999; the ESP robots paper) does not evolve whole networks: each hidden
+neuron's
 chromosome (its input weights, input-bias weight and output weights) evolves in its own
 sub-population, and so does the hidden-layer bias unit's chromosome. A network is one member
 from every sub-population, in order; its flat parameter vector is the concatenation of the
@@ -8,7 +9,8 @@ chromosomes, which is exactly :class:`evosub.behaviours.gen_esp.ESPGenerator`'s 
 (pass ``ESPGenerator.esp_segments()`` as ``segment_sizes``).
 
 One generation: ``ask()`` assembles ``population_size × trials`` networks so that every member of
-every sub-population takes part in exactly ``trials`` of them (seed 000: 51 × 10 = 510), each
+every sub-population takes part in exactly ``trials`` of them (the ESP robots paper: 51 × 10 =
+510), each
 round pairing members by an independent random permutation per sub-population. ``tell(fitness)``
 credits each member with the mean fitness of the networks it was in, then each sub-population
 breeds: elitism (1), ``n_pairs`` pairs chosen by normalised roulette (24), single-point crossover
@@ -45,18 +47,18 @@ class ESP(AskTellOptimiser):
 
     Args:
         segment_sizes: Chromosome length per sub-population, in network parameter order.
-        population_size: Members per sub-population (seed 000: 51).
+        population_size: Members per sub-population (the ESP robots paper: 51).
         rng: A Generator (taken over), a SeedSequence or an int seed.
-        trials: Networks each member takes part in per generation (seed 000: 10).
-        elitism: Best members copied unchanged (seed 000: 1).
+        trials: Networks each member takes part in per generation (the ESP robots paper: 10).
+        elitism: Best members copied unchanged (the ESP robots paper: 1).
         crossover_prob: Probability that a breeding pair is crossed at one point (0.75).
         mutation_rate: Per-allele mutation probability (0.01).
         mutation_noise: ``"gaussian"`` or ``"cauchy"`` noise added by a mutation.
         mutation_scale: Its standard deviation / scale.
-        outsiders: New members per generation (seed 000: 2).
+        outsiders: New members per generation (the ESP robots paper: 2).
         outsider_scale: Standard deviation of the perturbation of the best's alleles.
         init_scale: Scale of the initial weights' exponential magnitude.
-        weight_cap: Weights are kept in ``[-weight_cap, weight_cap]`` (seed 000: 1).
+        weight_cap: Weights are kept in ``[-weight_cap, weight_cap]`` (the ESP robots paper: 1).
     """
 
     STATE_KIND = STATE_KIND

@@ -1,14 +1,17 @@
-"""Several ESP populations evolving side by side in one shared evaluation (seed 000).
+"""Several ESP populations evolving side by side in one shared evaluation (the ESP robots paper).
 
-Seed 000 trains eight robots at once in one world, each controlled by its own independent ESP
+The ESP robots paper trains eight robots at once in one world, each controlled by its own
+independent ESP
 population: while robot 0 tests its network ``j``, robots 1…7 test their networks ``j`` in the
 same arena. :class:`ESPGroup` keeps that bookkeeping: ``ask()`` stacks every population's
 networks (row ``r · N + j`` is robot ``r``'s network ``j``; :meth:`ESPGroup.episodes` gives, per
 shared episode ``j``, the rows that run together), ``tell(fitness)`` splits the values back.
 
 Outsiders: by default each population makes its own (perturbed copies of its best), so the robots
-evolve independently (seed 000's obstacle-avoidance phase). With ``partners[r] = q`` robot ``r``'s
-two outsiders are the two best members of each of robot ``q``'s sub-populations (seed 000's later
+evolve independently (the ESP robots paper's obstacle-avoidance phase). With ``partners[r] = q``
+robot ``r``'s
+two outsiders are the two best members of each of robot ``q``'s sub-populations (the ESP robots
+paper's later
 phases: team mates share their best members). ``partners`` may be changed between generations.
 """
 

@@ -35,7 +35,7 @@ STATE_KIND = "evosub.GeneticAlgorithm"
 class GeneticAlgorithm(AskTellOptimiser):
     """Generational GA, maximising fitness, driven by ``ask()`` / ``tell(fitness)``.
 
-    Defaults follow seed 004 §3 (truncation: best 20 make 5 copies; elitism 1; single-point
+    Defaults follow the CTRNN paper §3 (truncation: best 20 make 5 copies; elitism 1; single-point
     crossover with probability 0.04; bit mutation 0.02 per bit), with Gaussian mutation (rate 0.1,
     sigma 0.1 of the range) added for real genes when ``mutations`` is not given.
 

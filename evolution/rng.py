@@ -2,7 +2,7 @@
 
 Nothing here touches numpy's global RNG: optimisers own a ``numpy.random.Generator`` built from an
 explicit seed, and a checkpoint stores its bit generator's state so a resumed run draws exactly
-the numbers the uninterrupted run would have drawn (DESIGN.md §4).
+the numbers the uninterrupted run would have drawn (docs/architecture.md, "Files and reliability").
 """
 
 from __future__ import annotations

@@ -3,7 +3,7 @@
 Each scheme is a plain function ``scheme(fitness, n, rng, **params) -> indices`` returning ``n``
 indices into ``fitness`` (with repetition). Fitness is maximised and must be finite: the GA
 removes non-finite individuals before selection, so a failed evaluation can never become a parent
-(DESIGN.md §4).
+(docs/architecture.md, "Files and reliability").
 
 The order of the returned indices carries no meaning; the GA shuffles parents before pairing them
 for crossover, so deterministic schemes such as truncation need not randomise.
@@ -52,7 +52,7 @@ def _ranks(f: np.ndarray) -> np.ndarray:
 def roulette(
     fitness: np.ndarray, n: int, rng: np.random.Generator, *, normalise: bool = True
 ) -> np.ndarray:
-    """Fitness-proportional (roulette-wheel) selection, seed 002 eq. 3.
+    """Fitness-proportional (roulette-wheel) selection, the generality paper eq. 3.
 
     Args:
         normalise: Shift fitness so the minimum is 0 before taking proportions. Why: raw
@@ -76,7 +76,8 @@ def roulette(
 
 
 def proportional(fitness: np.ndarray, n: int, rng: np.random.Generator) -> np.ndarray:
-    """Seed 002's plain roulette wheel, ``P_n = f_n / sum f`` (non-negative fitness only)."""
+    """The generality paper's plain roulette wheel, ``P_n = f_n / sum f`` (non-negative fitness
+    only)."""
     return roulette(fitness, n, rng, normalise=False)
 
 
@@ -112,12 +113,13 @@ def truncation(
     k: int = 20,
     copies: int = 5,
 ) -> np.ndarray:
-    """The best ``k`` each make ``copies`` copies (seed 004 §3: best 20 make 5 copies each).
+    """The best ``k`` each make ``copies`` copies (the CTRNN paper §3: best 20 make 5 copies each).
 
     Deterministic; ties are broken by position (earlier first). When ``n != k * copies`` the
     copy counts are adjusted one at a time, best first: with ``n = k * copies - e`` (the GA asks
     for fewer because ``e`` elites take their places) each of the ``e`` best loses one copy, which
-    is exactly seed 004's "one copy of the best individual remained unchanged". ``k`` is capped at
+    is exactly the CTRNN paper's "one copy of the best individual remained unchanged". ``k`` is
+    capped at
     the number of candidates.
 
     ``rng`` is unused; it is accepted so every scheme has the same signature.

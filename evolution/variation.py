@@ -28,7 +28,7 @@ def keyword_params(func: Callable[..., Any]) -> set[str]:
 
 
 def default_mutations(layout: GenomeLayout) -> list[dict[str, Any]]:
-    """Seed 004's bit mutation (0.02 per bit) for bits, Gaussian (0.1, sigma 0.1) for reals.
+    """The CTRNN paper's bit mutation (0.02 per bit) for bits, Gaussian (0.1, sigma 0.1) for reals.
 
     Only the kinds the layout has genes for are included, so an all-real layout is not silently
     left without mutation.

@@ -1,4 +1,4 @@
-"""Seed 004 §4.1: set one hidden neuron's initial state and watch the T-junction choice flip.
+"""The CTRNN paper §4.1: set one hidden neuron's initial state and watch the T-junction choice flip.
 
 Usage (after evolving the T-maze, e.g. ``evosub evolve experiments/ctrnn_tmaze.yaml --out
 runs/tmaze``):
@@ -13,7 +13,7 @@ figure plots the arm against the initial value. Which neuron carries the memory 
 champion to champion: look at ``evosub replay DIR --trace`` first (the neuron whose end-of-trial
 state differs most between an epoch with the reward left and one with it right).
 
-Seed 004 §4.1 analyses a successful T-maze CTRNN: the hidden neuron H2 ends trial 1 at −1.27
+The CTRNN paper §4.1 analyses a successful T-maze CTRNN: the hidden neuron H2 ends trial 1 at −1.27
 when the reward was left and at 2.11 when it was right, and "51 epochs of the robot moving in
 the maze for 1 trial were performed. Every neuron state was set to 0 ... except for neuron H2
 which initial state value was increased by 0.1 for each epoch, starting at −2.5 and ending at
@@ -91,11 +91,11 @@ def sweep(
 
     Args:
         champion: A T-maze run's champion (:func:`evosub.run.champion.load_champion`).
-        values: Initial states to try (seed 004: −2.5, −2.4, …, 2.5).
+        values: Initial states to try (the CTRNN paper: −2.5, −2.4, …, 2.5).
         neuron: The neuron (hidden first: H2 is 2).
         module: The module whose generator is the CTRNN; default the only one that is.
         reward: Reward alternative of the trial (0: the experiment's first reward zone).
-        steps: Length of the trial (seed 004: 360, a first trial's).
+        steps: Length of the trial (the CTRNN paper: 360, a first trial's).
         seed: Episode seed shared by every entry, so that only the initial state differs.
 
     Raises:

@@ -1,6 +1,6 @@
 name: collect
 description: >
-  Seed 003 §1.5.1, stage 2: the gripper module is plugged on the Khepera and
+  The evolution-and-learning chapter §1.5.1, stage 2: the gripper module is plugged on the Khepera and
   the task becomes collecting the small objects and releasing them outside
   the arena, recharging when needed. Three modules are appended to stage 1's
   four: identify (tells graspable objects from walls by exploring them with
@@ -68,7 +68,7 @@ architecture:
     - {from: release, to: wander}
     - {from: release, to: identify}
 
-# --- Evolution (issue 4): R2, seed 003 §1.5.1 stages 1 and 2 -----------------
+# --- Evolution (issue 4): R2, the evolution-and-learning chapter §1.5.1 stages 1 and 2 -----------------
 # Stage 1 is recharge.yaml's task with this file's first four modules, in the
 # recharge arena without the gripper. Stage 2 plugs the gripper on (the collect
 # world), appends identify, grasp and release — their activation networks and
@@ -80,7 +80,7 @@ task:
 evolution:
   batch: 1000               # kinematic: the whole generation in one batch
   validation: {engine: pybullet, top: 3, episodes: 3}
-  # Population 80: see recharge.yaml (Floreano and Mondada's, via seed 002 §1).
+  # Population 80: see recharge.yaml (Floreano and Mondada's, via the generality paper §1).
   population: 80
   generations: 20
   trials: 3  # see recharge.yaml
@@ -102,7 +102,7 @@ stages:
     task: {name: phi}
     generations: 20
   - name: collect
-    # "After a few generation of incremental evolution" (seed 003 §1.5.1)
+    # "After a few generation of incremental evolution" (the evolution-and-learning chapter §1.5.1)
     modules: [identify, grasp, release]
     world: collect
     task: {name: collect}

@@ -1,6 +1,6 @@
 name: ctrnn_line
 description: >
-  Seed 004 §3 (R5): a "simple reinforcement learning task" solved by a CTRNN
+  The CTRNN paper §3 (R5): a "simple reinforcement learning task" solved by a CTRNN
   without any synaptic change. A Khepera on a line between a light bulb (left)
   and a black stripe (right) must find which end the reward zone is at, go
   there and stay, and remember it: the zone stays put for 3 trials, then moves
@@ -15,7 +15,7 @@ episode:
   # generation's best is re-checked in pybullet, the physics reference (evolution.validation).
   engine: kinematic
   # 150 sensory-motor steps of 100 ms per trial (15 s), 6 trials per epoch,
-  # 3 epochs per individual (seed 004 §3).
+  # 3 epochs per individual (the CTRNN paper §3).
   control_dt: 0.1
   steps: 150
   trials: 6
@@ -48,7 +48,7 @@ architecture:
             # speed, so [-1, 1] in wheel-command fractions.
             shared_motor: true
             motor_range: [-1.0, 1.0]
-            # Forward Euler with Δt = 1 step (seed 004 eq. 2); τ ≥ Δt always.
+            # Forward Euler with Δt = 1 step (the CTRNN paper eq. 2); τ ≥ Δt always.
             dt: 1.0
             tau_range: [1.0, 70.0]
             theta_range: [-1.0, 1.0]

@@ -1,6 +1,6 @@
 name: ctrnn_tmaze
 description: >
-  Seed 004 §4 (R6): a CTRNN drives a Khepera through a T-maze. The reward zone
+  The CTRNN paper §4 (R6): a CTRNN drives a Khepera through a T-maze. The reward zone
   is at the end of one arm for a whole epoch of 5 trials; the first trial is
   long enough to explore both arms, the other four only to go straight to the
   reward — and from trial 2 on a poison zone in the other arm kills the robot.
@@ -13,7 +13,7 @@ episode:
   # generation's best is re-checked in pybullet, the physics reference (evolution.validation).
   engine: kinematic
   # 4 epochs of 5 trials, 360 sensory-motor steps of 100 ms in the first trial
-  # of each epoch and 180 in the others (seed 004 §4).
+  # of each epoch and 180 in the others (the CTRNN paper §4).
   control_dt: 0.1
   steps: 180
   trials: 5
@@ -79,7 +79,7 @@ evolution:
   crossover_prob: 0.04
   mutations: [{kind: bit_flip, rate: 0.02}]
   genome:
-    # 6 neurons × 13 parameters × 5 bits = 390 bits (seed 004 §4).
+    # 6 neurons × 13 parameters × 5 bits = 390 bits (the CTRNN paper §4).
     encoding: binary
     bits: 5
     links: architecture

@@ -1,6 +1,6 @@
 name: esp_avoid
 description: >
-  Seed 000's first scenario, obstacle avoidance, with its controller and its
+  The ESP robots paper's first scenario, obstacle avoidance, with its controller and its
   learning algorithm: a three-layer network of 6 hidden neurons evolved by
   Enforced Sub-Populations (one sub-population of 51 per hidden neuron, a
   seventh for the hidden bias; 10 networks per member and generation). One
@@ -31,7 +31,7 @@ architecture:
           class: esp
           config:
             inputs: [ir]
-            n_hidden: 6            # seed 000: 6 hidden neurons, "simple summation"
+            n_hidden: 6            # the ESP robots paper: 6 hidden neurons, "simple summation"
             hidden_activation: linear
             # default heads: 5 steering angles (-15, -5, 0, 5, 15 deg) and 3 speeds
             # (0.02, 0.1, 0.5 m/s), each chosen by argmax; 2 memory outputs fed
@@ -43,9 +43,9 @@ architecture:
       # The network is the whole controller: always active, nothing to evolve here.
       activation: {inputs: [], recurrent: false, params: [10], evolve: false}
 task:
-  # Seed 000 does not give its obstacle-avoidance fitness (points "added or
+  # The ESP robots paper does not give its obstacle-avoidance fitness (points "added or
   # deducted"; a collision wrecks the robot for the rest of the trial). Phi
-  # (seed 003 eq. 1.1) rewards what the seed's scenario asks for: moving fast,
+  # (the evolution-and-learning chapter eq. 1.1) rewards what the seed's scenario asks for: moving fast,
   # straight, and away from obstacles (its (1 - i) term).
   name: phi
 evolution:

@@ -32,7 +32,7 @@ architecture:
             n_memory: 0
             wheels: null         # no actuators: the force is a signal
             motor_response: 1.0  # the force acts at once
-            # the scaled observations need gains above seed 000's +-1 cap
+            # the scaled observations need gains above the ESP robots paper's +-1 cap
             weight_range: [-10, 10]
       activation: {inputs: [], recurrent: false, params: [10], evolve: false}
 evolution:
@@ -40,7 +40,7 @@ evolution:
   # tests/reference/test_ref_pole_esp.py's settings (10/10 seeds solved there,
   # median 5,633 evaluations): 5 sub-populations of 20 plus the bias, 10
   # networks per member (200 a generation), Cauchy mutation at 0.1 per allele,
-  # weights started wider (init_scale 1) than seed 000's near-zero start.
+  # weights started wider (init_scale 1) than the ESP robots paper's near-zero start.
   esp:
     population: 20
     trials: 10

@@ -33,7 +33,7 @@ architecture:
             n_memory: 3          # recurrence: outputs fed back as inputs, capped to +-10
             wheels: null         # no actuators: the force is a signal
             motor_response: 1.0  # the force acts at once
-            # the scaled observations need gains above seed 000's +-1 cap
+            # the scaled observations need gains above the ESP robots paper's +-1 cap
             weight_range: [-10, 10]
       activation: {inputs: [], recurrent: false, params: [10], evolve: false}
 evolution:

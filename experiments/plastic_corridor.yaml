@@ -1,6 +1,6 @@
 name: plastic_corridor
 description: >
-  Seed 003 §1.3 (R3): a Khepera in a looping corridor learns, during its life,
+  The evolution-and-learning chapter §1.3 (R3): a Khepera in a looping corridor learns, during its life,
   to move straight and fast without touching the walls. The genes do not set
   any synaptic strength: each of the 27 synapses of a three-neuron network (one
   hidden neuron, two motor neurons, each fed by the 8 IR sensors and the hidden
@@ -47,7 +47,7 @@ evolution:
   # "A simple genetic algorithm (as described in [20]) was employed": Goldberg's
   # fitness-proportional selection, single-point crossover, bit mutation. The
   # seed gives no population size or rates: 80 as for R1 (Floreano and
-  # Mondada's Khepera runs, seed 002 §1), the recharge experiment's operators.
+  # Mondada's Khepera runs, the generality paper §1), the recharge experiment's operators.
   # "In all runs the best individual fitness reached a maximum value around the
   # 50th generation".
   population: 80

@@ -1,6 +1,6 @@
 name: pretrain_avoid
 description: >
-  Seed 003 §1.5.1: the obstacle-avoidance module is trained before evolution
+  The evolution-and-learning chapter §1.5.1: the obstacle-avoidance module is trained before evolution
   (fig. 1.17: its reinforcement, averaged over a moving window, climbs above
   zero within the first minutes). The robot wanders in a cluttered arena;
   avoid takes over near obstacles and learns to minimise the proximity

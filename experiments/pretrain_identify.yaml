@@ -1,6 +1,6 @@
 name: pretrain_identify
 description: >
-  Seed 003 §1.5.1: the object-identification module is trained on its own
+  The evolution-and-learning chapter §1.5.1: the object-identification module is trained on its own
   before evolution ("after approximately 20 minutes of training with small
   metallic objects ... scattered around the arena"). The robot wanders and
   avoids; identify explores whatever it meets and learns, reinforced by the

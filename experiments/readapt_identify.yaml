@@ -1,6 +1,6 @@
 name: readapt_identify
 description: >
-  Seed 003 fig. 1.21: identify, trained on 10 mm objects (its pretrained
+  The evolution-and-learning chapter fig. 1.21: identify, trained on 10 mm objects (its pretrained
   classifier is the one in collect.yaml), meets 25 mm objects. They light more
   IR sensors and look like walls at first; its performance indicator drops,
   and learning during life brings it back.

@@ -1,6 +1,6 @@
 name: recharge
 description: >
-  Seed 003 §1.5.1, stage 1: a Khepera without its gripper explores the arena
+  The evolution-and-learning chapter §1.5.1, stage 1: a Khepera without its gripper explores the arena
   without hitting the walls and returns to the charger (a light is above it)
   before its battery runs out. Four modules: wander, follow_light, recharge,
   avoid. The links and activation genes below are set by hand so that the
@@ -12,7 +12,7 @@ episode:
   # same sensors to 1e-6 where walls are flat, the same trajectories in free space) and every
   # generation's best is re-checked in pybullet, the physics reference (evolution.validation).
   engine: kinematic
-  # Seed 003 §1.5.1 limits life to 200 actions, "roughly corresponding to twice
+  # The evolution-and-learning chapter §1.5.1 limits life to 200 actions, "roughly corresponding to twice
   # the battery life span", with a battery lasting 40–60 s: so one action every
   # 0.5 s (200 actions = 100 s). §1.3's 300 ms is the corridor experiment's; at
   # 300 ms, 200 actions are 60 s, a robot at full speed never needs to recharge
@@ -48,7 +48,7 @@ architecture:
     - {from: avoid, to: follow_light}
     - {from: follow_light, to: wander}
 
-# --- Evolution (issue 4): R1, seed 003 §1.5.1 stage 1 ------------------------
+# --- Evolution (issue 4): R1, the evolution-and-learning chapter §1.5.1 stage 1 ------------------------
 # A population of genomes, each the four activation networks and the pattern
 # of inhibitory links, randomly initialised and evolved with Φ; the hand-set
 # genes above are not used by evolution.
@@ -60,10 +60,10 @@ task:
 evolution:
   batch: 1000               # kinematic: the whole generation in one batch
   validation: {engine: pybullet, top: 3, episodes: 3}
-  # Seed 003 gives no population size: 80 is the population of Floreano and
-  # Mondada's Khepera runs that seed 002 §1 recounts. 20 generations: "after
+  # The evolution-and-learning chapter gives no population size: 80 is the population of Floreano and
+  # Mondada's Khepera runs that the generality paper §1 recounts. 20 generations: "after
   # only 20 generations, there are individuals who are capable of performing
-  # the desired task" (seed 003 §1.5.1).
+  # the desired task" (the evolution-and-learning chapter §1.5.1).
   population: 80
   generations: 20
   # Three episodes per individual (random start pose and heading each),
@@ -72,7 +72,7 @@ evolution:
   # fresh starts, a three-trial one 0.55 ± 0.04).
   trials: 3
   seed: 0
-  # Seed 003 uses "a simple genetic algorithm" (Goldberg): fitness-proportional
+  # The evolution-and-learning chapter uses "a simple genetic algorithm" (Goldberg): fitness-proportional
   # selection, single-point crossover, bit mutation; one elite keeps the best.
   selection: roulette
   elitism: 1
@@ -81,7 +81,7 @@ evolution:
   mutations: [{kind: bit_flip, rate: 0.01}]
   genome:
     # 8 bits per activation weight in [-10, 10]; one bit per link. `links:
-    # all` evolves every inhibitory link (seed 003: "the pattern of
+    # all` evolves every inhibitory link (the evolution-and-learning chapter: "the pattern of
     # connectivity among the modules ... [is] encoded as a binary string").
     encoding: binary
     bits: 8

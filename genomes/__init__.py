@@ -3,7 +3,7 @@
 A population is one float64 array ``(N, layout.size)``; a :class:`GenomeLayout` gives its columns
 meaning (segments, encodings, mask). Imports numpy, the standard library and the stdlib-only leaf
 :mod:`evosub.registry` only, so evolved controllers can be decoded anywhere numpy runs
-(DESIGN.md §1). Variation operators are found by name in :data:`CROSSOVERS` and
+(docs/architecture.md, "Folders"). Variation operators are found by name in :data:`CROSSOVERS` and
 :data:`MUTATIONS`.
 """
 

@@ -244,7 +244,8 @@ class GenomeLayout:
     # ------------------------------------------------------------------------ growth
 
     def grow(self, new_segments: Iterable[Segment]) -> GenomeLayout:
-        """Append segments and freeze every existing one (incremental evolution, seed 003 §1.5).
+        """Append segments and freeze every existing one (incremental evolution, the
+        evolution-and-learning chapter §1.5).
 
         Why: a later stage adds modules (their activation networks and the links between new and
         old modules) while the competences already evolved must stay exactly as they were.

@@ -3,7 +3,8 @@
 Every operator is a pure function: it takes population arrays, the layout (for its mask, bit mask
 and bounds), a ``numpy.random.Generator`` and its rates, and returns new arrays. None of them ever
 changes a frozen gene — the mask is applied inside each operator, not left to the caller — because
-incremental evolution (seed 003 §1.5) depends on old segments staying exactly as evolved.
+incremental evolution (the evolution-and-learning chapter §1.5) depends on old segments staying
+exactly as evolved.
 
 Crossover cut points are drawn over the *mutable* positions only. Drawing them over the whole
 genome would, with a long frozen prefix, put most cuts where nothing can be exchanged and silently
@@ -85,7 +86,7 @@ def single_point(
     prob: float = 1.0,
     mask: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Single-point crossover of row-wise pairs (seed 000, seed 004).
+    """Single-point crossover of row-wise pairs (the ESP robots paper, the CTRNN paper).
 
     Each pair crosses with probability ``prob``: the mutable genes after a random cut are swapped.
     With fewer than two mutable genes there is no cut to make and the children are copies.
@@ -145,9 +146,10 @@ def uniform(
     swap_prob: float = 0.5,
     mask: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Uniform crossover (seed 002 §2.4.2): each mutable gene comes from either parent at random.
+    """Uniform crossover (the generality paper §2.4.2): each mutable gene comes from either parent
+    at random.
 
-    ``swap_prob`` is the chance a gene is exchanged; 0.5 is seed 002's fair coin.
+    ``swap_prob`` is the chance a gene is exchanged; 0.5 is the generality paper's fair coin.
     """
     swap_prob = _check_rate("swap_prob", swap_prob)
     a, b, cross = _pairs(parents_a, parents_b, layout, prob, rng)
@@ -169,7 +171,8 @@ def bit_flip(
     rate: float,
     mask: np.ndarray | None = None,
 ) -> np.ndarray:
-    """Flip each mutable bit gene independently with probability ``rate`` (seed 004: 0.02)."""
+    """Flip each mutable bit gene independently with probability ``rate`` (the CTRNN paper:
+    0.02)."""
     rate = _check_rate("bit_flip rate", rate)
     out = _population(genes, layout)
     cols = _columns(layout, mask, "bits")
@@ -194,7 +197,8 @@ def uniform_replacement(
     Args:
         rate: With ``per="gene"``, the probability each mutable gene is replaced. With
             ``per="individual"``, the probability an individual has exactly one of its mutable
-            genes (chosen uniformly) replaced — seed 002 §2.4.3's "10 % of the new individuals …
+            genes (chosen uniformly) replaced — the generality paper §2.4.3's "10 % of the new
+            individuals …
             a gene is randomly selected and replaced by a random value".
         per: ``"gene"`` or ``"individual"``.
     """

@@ -2,7 +2,8 @@
 
 A genome is cut into segments so that each part of an architecture (an activation network, an
 evolvable generator, a block of inhibitory links) owns its genes, can be decoded on its own, and can
-be frozen on its own when incremental evolution appends new modules (seed 003 §1.5).
+be frozen on its own when incremental evolution appends new modules (the evolution-and-learning
+chapter §1.5).
 """
 
 from __future__ import annotations
@@ -44,7 +45,8 @@ class Segment:
         bits: Bits per parameter for bit encodings; must be 0 for ``"real"``.
         low: Decoded value of the all-zeros bit pattern / lower bound of a real gene.
         high: Decoded value of the all-ones bit pattern / upper bound of a real gene.
-        frozen: Masked: no variation operator may change these genes (seed 003 §1.5).
+        frozen: Masked: no variation operator may change these genes (the evolution-and-learning
+        chapter §1.5).
     """
 
     name: str

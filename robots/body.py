@@ -1,7 +1,7 @@
 """The robot's body in pybullet: a cylinder on planar joints.
 
-DESIGN §3 measured the alternatives: a free body whose velocity is reset every
-step sinks into walls and tips over at 0.1 s steps; the same cylinder on a
+The alternatives were measured (docs/architecture.md, "Performance"): a free body whose
+velocity is reset every step sinks into walls and tips over at 0.1 s steps; the same cylinder on a
 fixed base with a prismatic x, a prismatic y and a revolute yaw joint, each
 velocity-controlled toward the differential-drive velocities under a force
 limit, stops short of walls at any speed and step, never tips, and still pushes

@@ -4,7 +4,8 @@ A robot is a YAML file (``robots/models/*.yaml``, or a mapping inline in a
 scene): body size and mass, the differential-drive kinematics, where its
 infrared sensors sit and how they respond, its light sensors and its virtual
 battery.  Nothing in the simulator is specific to one robot; the Khepera of
-seeds 003/004 and the seed-002 "Type 1" robot are two such files.
+the evolution-and-learning chapter and the CTRNN paper, and the generality paper's "Type 1"
+robot are two such files.
 """
 
 from __future__ import annotations
@@ -119,13 +120,15 @@ class LightSpec:
 
 @dataclass(frozen=True)
 class BatterySpec:
-    """A virtual battery (seed 003 §1.5.1): 40–60 s of life, 5 s to recharge.
+    """A virtual battery (the evolution-and-learning chapter §1.5.1): 40–60 s of life, 5 s to
+    recharge.
 
     It drains at ``1 / life_idle`` per second standing still and at
     ``1 / life_active`` per second with both wheels at full speed, linearly in
     between by the mean absolute wheel command; on a charger zone it refills
     at ``1 / recharge`` per second while the robot stands still (mean absolute
-    wheel command at most ``still``): seed 003's recharge module freezes the
+    wheel command at most ``still``): the evolution-and-learning chapter's recharge module freezes
+    the
     motors to recharge.
     """
 
@@ -152,7 +155,8 @@ class BatterySpec:
 
 @dataclass(frozen=True)
 class GripperSpec:
-    """The Khepera gripper module of seed 003 §1.5.1, plugged on a robot's front.
+    """The Khepera gripper module of the evolution-and-learning chapter §1.5.1, plugged on a
+    robot's front.
 
     Two degrees of freedom — an arm that lowers (1) and lifts (0), fingers that
     close (1) and open (0) — each moving toward its command in ``arm_time`` /
@@ -177,14 +181,14 @@ class GripperSpec:
 
 @dataclass(frozen=True)
 class CameraSpec:
-    """The Khepera linear vision module (seeds 003 §1.4 and 004 §3.1).
+    """The Khepera linear vision module (evolution-and-learning chapter §1.4, CTRNN paper §3.1).
 
     ``pixels`` photoreceptors spread evenly over a horizontal field of view of
     ``fov`` degrees, centred on the heading, each reading the brightness of
     the surface it sees (a wall's or obstacle's colour, a light's bulb, 0 for
     nothing within ``range``); the channel ``camera`` is the mean of each of
     ``sectors`` groups of neighbouring pixels, as equal as the count allows
-    (seed 004: 64 pixels, 36°, 3 sectors of 22, 21 and 21).
+    (the CTRNN paper: 64 pixels, 36°, 3 sectors of 22, 21 and 21).
     """
 
     pixels: int = 64

@@ -3,7 +3,7 @@
 pybullet answers the geometric questions (how far along each ray is the first
 hit? is the light behind a wall?); everything that turns those answers into
 readings lives here, vectorised over any leading batch axes, so that a second,
-kinematic simulation tier can share the very same models (DESIGN §3).
+kinematic simulation tier can share the very same models (docs/architecture.md, "Performance").
 """
 
 from __future__ import annotations
@@ -77,6 +77,6 @@ def light_readings(
 
 
 def add_noise(values: np.ndarray, amplitude: float, rng: np.random.Generator) -> np.ndarray:
-    """Uniform noise of ± ``amplitude`` (seed 004 uses 5 %), clipped to [0, 1]."""
+    """Uniform noise of ± ``amplitude`` (the CTRNN paper uses 5 %), clipped to [0, 1]."""
     noise = rng.uniform(-amplitude, amplitude, size=values.shape)
     return np.clip(values + noise, 0.0, 1.0)

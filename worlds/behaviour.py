@@ -9,7 +9,8 @@ parks on the charger and spins in place scores, yet never explores. So ``evosub 
 - **the charger**: visits (entries into a zone of kind ``charger``), full recharges (visits in
   which the battery rose to :data:`FULL_CHARGE`), and the time spent on it;
 - **laps** of a looping corridor: the net winding of the robot's centre around the arena's
-  centre, where an obstacle makes the arena a loop (seed 003 §1.3's corridor);
+  centre, where an obstacle makes the arena a loop (the evolution-and-learning chapter §1.3's
+  corridor);
 - **objects** (the collect task, §1.5): grasp events, objects grasped, and grasped objects left
   outside the arena — counted by the task's own :class:`~evosub.worlds.tasks.ObjectLedger`, so
   the meter and the fitness can never disagree on what was collected.

@@ -1,6 +1,7 @@
 """Building a scene into one pybullet DIRECT client.
 
-One client per batch entry (DESIGN §3): bodies are created once, the initial
+One client per batch entry (docs/architecture.md, "Performance"): bodies are created once, the
+initial
 state is saved, and every trial starts by restoring that state and teleporting
 the robots and objects — never by reconnecting or rebuilding, so memory stays
 flat over thousands of episodes and an episode never depends on what the
@@ -26,7 +27,8 @@ ZONE_COLOURS = {
 }
 
 
-ROBOT_BRIGHTNESS = 0.0  # seed 003 §1.4: the prey is "a black spot on a white background"
+# the evolution-and-learning chapter §1.4: the prey is "a black spot on a white background"
+ROBOT_BRIGHTNESS = 0.0
 
 
 @dataclass

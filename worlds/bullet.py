@@ -1,6 +1,6 @@
 """The pybullet engine: a batch of identical worlds stepping in lockstep.
 
-``BulletWorld`` holds one pybullet DIRECT client per batch entry (DESIGN §3: more
+``BulletWorld`` holds one pybullet DIRECT client per batch entry (measured: more
 robots in one world, or more clients, buy nothing; processes do). Each control
 step makes the few pybullet calls a robot needs — servo the planar joints,
 step the physics, read the joints, cast the sensor rays, list the contacts —
@@ -159,7 +159,8 @@ class BulletWorld(SceneWorld):
             bank.check_grip(self.models[k].radius)
         self.steps += 1
         # The battery drains with the commands just applied, and charges only
-        # in a robot standing still on a charger (seed 003's recharge module
+        # in a robot standing still on a charger (the evolution-and-learning chapter's recharge
+        # module
         # freezes the motors to recharge; a charger that fed a moving robot
         # would pay evolution to shuttle across it forever).
         activity = 0.5 * (np.abs(wheels[..., 0]) + np.abs(wheels[..., 1]))

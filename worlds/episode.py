@@ -1,6 +1,7 @@
-"""Episodes made of trials, and the one loop that plays them (seed 004's epochs × trials).
+"""Episodes made of trials, and the one loop that plays them (the CTRNN paper's epochs × trials).
 
-Seed 004 tests a CTRNN for several *epochs* of several *trials*: the network is re-initialised
+The CTRNN paper tests a CTRNN for several *epochs* of several *trials*: the network is
+re-initialised
 at the start of each epoch but not between its trials, so what it learnt in trial 1 (where the
 reward is) can be used in trials 2…n, and the world changes between trials — the robot is
 re-placed, the reward zone switches side after k trials (§3), a poison zone appears from the
@@ -108,7 +109,7 @@ class PoisonSchedule:
 
     Attributes:
         zones: One per reward alternative (the T-maze's: the zone in the *opposite* arm).
-        from_trial: First trial (1-based) with poison (seed 004 §4: 2).
+        from_trial: First trial (1-based) with poison (the CTRNN paper §4: 2).
     """
 
     zones: tuple[str, ...]

@@ -152,7 +152,8 @@ class ZoneSpec:
 
 @dataclass(frozen=True)
 class ObjectSpec:
-    """A movable cylinder (seed 003's 10 mm objects), optionally scattered."""
+    """A movable cylinder (the evolution-and-learning chapter's 10 mm objects), optionally
+    scattered."""
 
     position: Vec2
     diameter: float = 0.01
@@ -171,7 +172,7 @@ class ObjectSpec:
 class StartNoise:
     """Uniform start-pose randomisation: ± ``position`` m in x and y, ± ``heading`` deg.
 
-    ``x`` or ``y``, when given, replace ``position`` on that axis (seed 004's
+    ``x`` or ``y``, when given, replace ``position`` on that axis (the CTRNN paper's
     robot starts anywhere on the middle third of its line: ``x: 0.133, y: 0``).
     """
 
@@ -201,11 +202,11 @@ class StartNoise:
 class RobotPlacement:
     """A robot: its model (a stock name, a YAML path, or inline), start pose, gripper.
 
-    ``gripper: {}`` plugs the stock Khepera gripper module on (seed 003's
+    ``gripper: {}`` plugs the stock Khepera gripper module on (the evolution-and-learning chapter's
     second stage); its keys override the module's geometry and speeds.
     ``camera: {}`` plugs the linear vision module on. ``constraint: line``
     keeps the robot on the line of its start heading, one motor driving both
-    wheels (seed 004 §3): it moves back and forth and never turns.
+    wheels (the CTRNN paper §3): it moves back and forth and never turns.
     """
 
     model: str | RobotModel

@@ -119,7 +119,7 @@ class SceneWorld:
         return {k: v.copy() for k, v in self._obs.items()}
 
     def set_zone_enabled(self, name: str, enabled: np.ndarray | bool) -> None:
-        """Switch a zone on or off, per batch entry (e.g. the reward side of seed 004).
+        """Switch a zone on or off, per batch entry (e.g. the reward side of the CTRNN paper).
 
         The current floor reading follows at once (its noise kept), so a robot that starts a
         trial on a zone switched on before its first step sees it in that first step.

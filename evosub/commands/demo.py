@@ -1,7 +1,7 @@
 """The default run until evolved architectures exist: a Braitenberg vehicle.
 
 A scripted wander-and-avoid robot (each wheel driven forward and pushed back
-by the proximity sensors on the opposite side, seed 002 §2.3's "moving
+by the proximity sensors on the opposite side, the generality paper §2.3's "moving
 straight and avoiding obstacles") in the recharge arena for 60 simulated
 seconds, recorded to CSV, a trajectory PNG and a GIF.
 """

@@ -1,6 +1,6 @@
 """``evosub pretrain``: train the adaptive modules of an architecture before evolution.
 
-Seed 003 trains its adaptive modules (wander, obstacle avoidance, object
+The evolution-and-learning chapter trains its adaptive modules (wander, obstacle avoidance, object
 identification) on their own before evolution starts. This runs an
 experiment's architecture for a long episode in a batch of worlds with the
 battery kept full (pretraining is not about energy), then, for each adaptive

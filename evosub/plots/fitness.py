@@ -1,6 +1,7 @@
 """Fitness curves from ``metrics.csv`` files: one run, or the median of several.
 
-Each stage gets its own panel with its own y axis, because a later stage's fitness (seed 003's
+Each stage gets its own panel with its own y axis, because a later stage's fitness (the
+evolution-and-learning chapter's
 collect stage adds object bonuses) is not on the scale of the earlier one's. Generations are
 counted from 1 within each stage, as the terminal prints them (``[collect] generation 3/10``).
 With several runs the curves are the median over runs, with the interquartile range shaded

@@ -3,16 +3,17 @@
 One figure per traced module, time on a shared x axis, blocks stacked top to bottom in the
 order the generator's ``trace()`` names its quantities:
 
-* neuron activities as one panel per neuron, filled to the line (seed 004 fig. 12: H0…H3,
+* neuron activities as one panel per neuron, filled to the line (the CTRNN paper fig. 12: H0…H3,
   M0, M1), on 0..1 when the values stay there;
 * synaptic strengths (a quantity named ``weights``) as heatmaps synapse × time, one per
   postsynaptic neuron (``into H0``, ``into M0`` …, each row a presynaptic unit), so that 27
-  synapses stay readable (seed 003 fig. 1.9's "all strengths changing"), above the lines of
+  synapses stay readable (the evolution-and-learning chapter fig. 1.9's "all strengths changing"),
+  above the lines of
   the few synapses that change most, which a heatmap cannot show precisely — or, when no
   strength changes at all, a note saying so instead of flat lines;
 * the floor sensor ``F`` as the bottom panel when the robot has one and it reads anything
   during the episode, so changes in the network can be read against where the robot was
-  (seed 004 fig. 12); a floor that never changes is left out, not drawn as an empty panel.
+  (the CTRNN paper fig. 12); a floor that never changes is left out, not drawn as an empty panel.
 
 A CTRNN's pre-sigmoid states γ are in ``trace.csv`` but not drawn: the activations carry the
 same information on a bounded scale, which is what the seed plots.

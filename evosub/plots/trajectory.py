@@ -208,7 +208,8 @@ def trials_png(
     dt: float,
     title: str,
 ) -> Path:
-    """An epoch of trials: x over time with the reward side per trial (seed 004 fig. 6), and the
+    """An epoch of trials: x over time with the reward side per trial (the CTRNN paper fig. 6), and
+    the
     path of every trial drawn over the world (fig. 10), one colour per trial."""
     trial_arr = np.asarray(trial, dtype=int)
     n = int(trial_arr.max()) + 1

@@ -2,7 +2,7 @@
 
 :class:`~evosub.run.evolve.Run` asks an optimiser for genomes of the stage's layout, has them
 evaluated and tells the fitness back; it checkpoints ``state_dict()`` and reports
-``champion``. The GA works on genomes directly. ESP (seed 000) does not: it evolves the
+``champion``. The GA works on genomes directly. ESP (the ESP robots paper) does not: it evolves the
 networks of the modules whose generator is an :class:`~evosub.behaviours.gen_esp.ESPGenerator`,
 one sub-population per hidden neuron and one for the hidden bias. :class:`ESPOptimiser` makes
 it look like the GA: every network ESP assembles becomes the genes of its module's
@@ -17,7 +17,7 @@ it look like the GA: every network ESP assembles becomes the genes of its module
 So the evaluator decodes ESP's networks exactly as it decodes a GA genome, and the champion,
 ``champion.json``, replays and exports work unchanged. Several ESP modules evolve as an
 :class:`~evosub.evolution.ESPGroup`: network ``j`` of every module's ESP goes into genome ``j``
-and each is credited with that genome's fitness (seed 000's robots sharing one arena).
+and each is credited with that genome's fitness (the ESP robots paper's robots sharing one arena).
 
 ESP's weights are real numbers capped to ``±cap``; the cap is the module's generator range,
 which must be symmetric, and the genome must be real-coded so that the genes are the weights.

@@ -1,6 +1,7 @@
 """Incremental evolution end to end: stages, the optimiser, evaluation, run folders, resume.
 
-For each stage (seed 003 §1.5) the genome grows by the segments of the modules the stage adds
+For each stage (the evolution-and-learning chapter §1.5) the genome grows by the segments of the
+modules the stage adds
 (earlier segments frozen); the stage's optimiser (:mod:`evosub.run.optimisers`) starts from a
 random population, or — in a later stage — from the previous stage's champion or final
 population. Each generation is asked of the optimiser, evaluated (trials aggregated by mean or

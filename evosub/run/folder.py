@@ -1,4 +1,5 @@
-"""Run folders: the resolved spec, metrics, checkpoints and the champion (DESIGN §4).
+"""Run folders: the resolved spec, metrics, checkpoints and the champion (docs/architecture.md,
+"Files and reliability").
 
 ::
 

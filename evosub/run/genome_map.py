@@ -1,6 +1,7 @@
 """Genome ↔ architecture: which genes are which module's, and how a population is installed.
 
-Per stage of incremental evolution (seed 003 §1.5) the genome gains, for each module the stage
+Per stage of incremental evolution (the evolution-and-learning chapter §1.5) the genome gains, for
+each module the stage
 adds (in the architecture's order):
 
 - ``<module>.activation``: the activation network's weights and bias, in the configured encoding

@@ -159,5 +159,6 @@ def install(controller: Controller, gmap: GenomeMap, genes: np.ndarray) -> None:
 
 
 def episode_seed(run_seed: int, generation: int, individual: int, trial: int) -> Any:
-    """The seed of one episode (DESIGN §2): independent of backend, workers and batches."""
+    """The seed of one episode (docs/architecture.md, "Concepts"): independent of backend, workers
+    and batches."""
     return np.random.SeedSequence([run_seed, generation, individual, trial])

@@ -1,7 +1,8 @@
 """Re-scoring each generation's best on fixed episodes (``evolution.validation``).
 
 Training fitness is one evaluation on the generation's own episodes: a lucky draw can top a
-generation (seed 004's "clock" champions do). The :class:`Validator` evaluates the generation's
+generation (the CTRNN paper's "clock" champions do). The :class:`Validator` evaluates the
+generation's
 best ``top`` again on ``episodes`` fixed validation episodes — seeded by
 ``SeedSequence([run_seed, VALIDATION_TAG, stage, row])``, so every generation meets the same
 ones and none of them is a training episode — on the validation engine, in the calling process

@@ -1,7 +1,8 @@
 """The ``task:``, ``evolution:`` and ``stages:`` sections of an experiment file.
 
 ``evolution.optimiser`` chooses the search: ``ga`` (the genetic algorithm over whole genomes, the
-default) or ``esp`` (Enforced Sub-Populations, seed 000: one sub-population per hidden neuron of
+default) or ``esp`` (Enforced Sub-Populations, the ESP robots paper: one sub-population per hidden
+neuron of
 every module whose generator is an ESP network; :mod:`evosub.run.esp`), set up by
 ``evolution.esp``.
 
@@ -70,7 +71,8 @@ class TaskSpec:
 class GenomeSpec:
     """How an architecture's parameters become genes.
 
-    ``links: all`` makes every ordered pair of modules an evolvable link (seed 003: "the pattern
+    ``links: all`` makes every ordered pair of modules an evolvable link (the
+    evolution-and-learning chapter: "the pattern
     of connectivity among the modules ... [is] encoded as a binary string and evolved"); the
     architecture's own present/absent links are then only its hand-set starting point.
     ``links: architecture`` evolves only the links the architecture marks ``evolvable``.
@@ -95,7 +97,7 @@ class GenomeSpec:
 
 @dataclass(frozen=True)
 class ESPSpec:
-    """ESP's settings; the defaults are seed 000's.
+    """ESP's settings; the defaults are the ESP robots paper's.
 
     Each ESP module's network is one member of each of its sub-populations (one per hidden
     neuron, one for the hidden bias unit), ``population`` members each. A generation asks
@@ -107,7 +109,7 @@ class ESPSpec:
     ``mutation_rate`` by ``mutation_noise`` of scale ``mutation_scale``, and ``outsiders``
     perturbed copies of the best (every allele moved by Normal(0, ``outsider_scale``)). Initial
     weights are ``±Exp(init_scale)`` (most near 0). The weight cap is not set here: it is the
-    module's generator weight range (seed 000: [−1, 1]), which must be symmetric.
+    module's generator weight range (the ESP robots paper: [−1, 1]), which must be symmetric.
 
     The seed does not say how large a mutation is; 0.3 (Gaussian) is the ESP code's habit.
     """
@@ -250,7 +252,7 @@ class EvolutionSpec:
 
 @dataclass(frozen=True)
 class StageSpec:
-    """One stage of incremental evolution (seed 003 §1.5).
+    """One stage of incremental evolution (the evolution-and-learning chapter §1.5).
 
     ``modules`` are the modules this stage *adds* (the first stage: all its modules); earlier
     stages' genes are frozen. ``world``, ``task`` and ``generations`` default to the experiment's.

@@ -46,10 +46,11 @@ from evosub.worlds.tasks import TASKS
 class EpisodeSpec:
     """How long an episode lasts, how it is timed, and what trials it is made of.
 
-    ``control_dt`` (if given) replaces the scene's: seed 003 runs its Khepera
+    ``control_dt`` (if given) replaces the scene's: the evolution-and-learning chapter runs its
+    Khepera
     at one action every few hundred milliseconds, the scenes at 10 Hz.
 
-    Seed 004's episodes (:mod:`evosub.worlds.episode`): ``epochs`` independent epochs
+    The CTRNN paper's episodes (:mod:`evosub.worlds.episode`): ``epochs`` independent epochs
     (every state re-initialised; each its own batch entry) of ``trials`` trials
     of ``steps`` control steps each — or ``trial_steps``, one length per trial
     (the T-maze's ``[360, 180, 180, 180, 180]``) — with the robot re-placed

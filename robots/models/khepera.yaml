@@ -1,6 +1,6 @@
-# Khepera I (K-Team), as used in seeds 003 and 004.
+# Khepera I (K-Team), as used in the evolution-and-learning chapter and the CTRNN paper.
 # 55 mm diameter, 30 mm high, 70 g; wheels at +-0.5 of the controller range turn
-# at 80 mm/s (seed 003 §1.3), wheel axis about 53 mm (DESIGN §5).
+# at 80 mm/s (the evolution-and-learning chapter §1.3), wheel axis about 53 mm (K-Team's Khepera I specification).
 name: khepera
 radius: 0.0275
 height: 0.030

@@ -2,7 +2,7 @@
 # It becomes the Khepera once the stock modules' IR thresholds and pretrained weights are
 # redone for it (they were set on the linear response; a saturating one moves "near").
 # 55 mm diameter, 30 mm high, 70 g; wheels at +-0.5 of the controller range turn
-# at 80 mm/s (seed 003 §1.3), wheel axis about 53 mm (DESIGN §5).
+# at 80 mm/s (the evolution-and-learning chapter §1.3), wheel axis about 53 mm (K-Team's Khepera I specification).
 name: khepera_calibrated
 radius: 0.0275
 height: 0.030

@@ -1,4 +1,4 @@
-"""The arbitration truth table (DESIGN §2; docs/arbitration.md)."""
+"""The arbitration truth table (docs/architecture.md, "Concepts"; docs/arbitration.md)."""
 
 from __future__ import annotations
 

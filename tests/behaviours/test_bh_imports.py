@@ -32,7 +32,7 @@ def test_import_without_pybullet():
 ROOT = Path(__file__).resolve().parents[2]
 PACKAGES = {"behaviours": "evosub.behaviours", "arbitration": "evosub.arbitration"}
 ALLOWED = {"numpy", "networkx", "evosub.errors", "evosub.registry"}
-ALLOWED_ROOTS = {"evosub.genomes"}  # DESIGN §1: behaviours may use genomes (numpy only)
+ALLOWED_ROOTS = {"evosub.genomes"}  # behaviours may use genomes (docs/architecture.md, "Folders")
 
 
 def _modules() -> dict[str, Path]:

@@ -1,4 +1,5 @@
-"""The adaptive modules learn during life on synthetic stand-ins (seed 003 fig. 1.17-1.21)."""
+"""The adaptive modules learn during life on synthetic stand-ins (the evolution-and-learning
+chapter fig. 1.17-1.21)."""
 
 from __future__ import annotations
 

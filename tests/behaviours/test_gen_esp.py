@@ -1,4 +1,5 @@
-"""ESP network generator: seed 000's sizes, argmax heads, capped memory, half-way motors."""
+"""ESP network generator: the ESP robots paper's sizes, argmax heads, capped memory, half-way
+motors."""
 
 from __future__ import annotations
 

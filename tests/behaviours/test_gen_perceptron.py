@@ -1,4 +1,5 @@
-"""Seed 002's perceptron: 18 weights, bounded linear transfer, optional recurrent outputs."""
+"""The generality paper's perceptron: 18 weights, bounded linear transfer, optional recurrent
+outputs."""
 
 from __future__ import annotations
 

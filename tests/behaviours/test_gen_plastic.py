@@ -12,7 +12,7 @@ W, X, Y = (a.ravel() for a in np.meshgrid(GRID, GRID, GRID, indexing="ij"))
 
 
 def formula(rule: str, w: float, x: float, y: float) -> float:
-    """DESIGN §5, written out once more, scalar by scalar."""
+    """Floreano and Urzelai's four Hebbian rules, written out once more, scalar by scalar."""
     if rule == "plain":
         return (1 - w) * x * y
     if rule == "postsynaptic":

@@ -1,4 +1,5 @@
-"""Contract of every entry of STOCK_MODULES and STOCK_GENERATORS (DESIGN §6).
+"""Contract of every entry of STOCK_MODULES and STOCK_GENERATORS (docs/architecture.md,
+"Conventions").
 
 Seeded determinism, finite outputs within the resources' ranges, activation in [0, 1],
 and the JSON round trip of a controller holding the module: a new registry entry gets

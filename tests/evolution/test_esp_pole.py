@@ -3,7 +3,7 @@
 Task: single pole with velocities (``evosub.worlds.pole.single_pole``), solved = 1,000 actions
 (20 s simulated) from the 4.5° start. Network: ``ESPGenerator`` with 5 tanh hidden neurons and
 one tanh ``force`` output; weights in [−10, 10] (the pole's scaled inputs need gains above
-seed 000's ±1 cap). Budget asserted: 3,000 evaluations per run, seeds 0–2 each. Measured
+the ESP robots paper's ±1 cap). Budget asserted: 3,000 evaluations per run, seeds 0–2 each. Measured
 with these settings over seeds 0–9: ESP 7–1,234 evaluations (median 115), GA 12–1,904
 (median 191).
 """

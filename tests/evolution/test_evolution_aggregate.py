@@ -1,4 +1,4 @@
-"""Fitness aggregation over trials, then environments (seed 002 §4)."""
+"""Fitness aggregation over trials, then environments (the generality paper §4)."""
 
 from __future__ import annotations
 
@@ -23,7 +23,7 @@ def test_mean_over_trials_then_environments() -> None:
 
 
 def test_worst_environment_of_mean_trials() -> None:
-    # The seed 002 worst-case fitness: the environment where the individual does worst.
+    # The generality paper worst-case fitness: the environment where the individual does worst.
     assert aggregate_fitness(_values(), environments="worst").tolist() == [1.0, 1.0]
 
 

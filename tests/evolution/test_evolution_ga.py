@@ -41,7 +41,7 @@ def test_one_max_64_bits_solved_within_60_generations(seed: int) -> None:
     ga = GeneticAlgorithm(
         ONE_MAX, 100, seed, crossover="single_point", crossover_prob=0.7,
         mutations=[{"kind": "bit_flip", "rate": 1 / 64}],
-    )  # truncation, best 20 x 5 copies, elitism 1 (the seed 004 defaults)
+    )  # truncation, best 20 x 5 copies, elitism 1 (the CTRNN paper defaults)
     for _ in range(60):
         stats = ga.tell(ga.ask().sum(axis=1))
         if stats.best_ever == 64:
@@ -100,7 +100,7 @@ def test_stats_describe_the_told_generation() -> None:
 
 
 def test_truncation_in_the_ga_gives_exact_copy_counts_and_one_elite() -> None:
-    # seed 004: pop 100, best 20 make 5 copies, one copy of the best unchanged.
+    # the CTRNN paper: pop 100, best 20 make 5 copies, one copy of the best unchanged.
     layout = _distinct_reals(100)
     pop = np.repeat(np.arange(100.0)[:, None], 3, axis=1)  # row i is (i, i, i)
     ga = GeneticAlgorithm(layout, 100, 0, crossover=None, mutations=[], initial_population=pop)

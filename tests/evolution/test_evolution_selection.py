@@ -31,10 +31,10 @@ def test_truncation_best_20_make_5_copies_each() -> None:
 
 def test_truncation_adjusts_copies_best_first() -> None:
     fitness = np.arange(30, dtype=float)  # index 29 is best
-    # One elite takes a place: the best keeps 4 mutated copies (seed 004's elitism of 1).
+    # One elite takes a place: the best keeps 4 mutated copies (the CTRNN paper's elitism of 1).
     counts = np.bincount(truncation(fitness, 99, _rng()), minlength=30)
     assert counts[29] == 4 and np.all(counts[10:29] == 5) and counts[:10].sum() == 0
-    # Five elites (seed 004 §4: 40 parents x 5, elite 5) each give up one copy.
+    # Five elites (the CTRNN paper §4: 40 parents x 5, elite 5) each give up one copy.
     counts = np.bincount(truncation(fitness, 45, _rng(), k=10, copies=5), minlength=30)
     assert np.all(counts[25:] == 4) and np.all(counts[20:25] == 5)
     # More places than k * copies: the best get the extra copies.

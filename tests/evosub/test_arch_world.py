@@ -50,7 +50,8 @@ def test_avoid_learns_during_life_in_a_cluttered_arena():
             indicator.append(avoid.generator.window.mean.mean())
 
         run_episode(world, controller, list(range(batch)), 900, on_step=watch)
-    # seed 003 fig. 1.17: the reinforcement average climbs above zero within minutes
+    # the evolution-and-learning chapter fig. 1.17: the reinforcement average climbs above zero
+    # within minutes
     assert abs(indicator[30]) < 0.3  # an untrained policy: as often right as wrong
     assert np.mean(indicator[-100:]) > 0.6  # 4.5 simulated minutes later
 
@@ -96,7 +97,8 @@ def late_identify_indicator(path) -> float:
 
 
 def test_identify_readapts_when_the_objects_become_bigger(tmp_path):
-    """Seed 003 fig. 1.21: trained on 10 mm objects, identify meets 25 mm ones."""
+    """The evolution-and-learning chapter fig. 1.21: trained on 10 mm objects, identify meets 25 mm
+    ones."""
     import yaml
 
     base = yaml.safe_load(load_experiment("readapt_identify").path.read_text())

@@ -1,4 +1,5 @@
-"""Seed 003's fitness: Φ per action, and the collect bonuses (numpy only, synthetic inputs)."""
+"""The evolution-and-learning chapter's fitness: Φ per action, and the collect bonuses (numpy only,
+synthetic inputs)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Episodes made of epochs × trials (seed 004): zones, resets, fitness, seeding."""
+"""Episodes made of epochs × trials (the CTRNN paper): zones, resets, fitness, seeding."""
 
 from __future__ import annotations
 
@@ -86,7 +86,7 @@ def test_ctrnn_state_survives_trials_but_not_epochs():
         end_of_epoch = ctrnn.state.copy()
         play(world, controller, [3], plan,
              on_trial=lambda trial, side: at_start.append(ctrnn.state.copy()))
-    assert np.all(at_start[0] == 0.0)  # an epoch starts from γ = 0 (seed 004)
+    assert np.all(at_start[0] == 0.0)  # an epoch starts from γ = 0 (the CTRNN paper)
     assert np.abs(at_start[1]).max() > 1e-3  # trial 2 continues where trial 1 ended
     assert np.abs(end_of_epoch).max() > 1e-3
     assert np.all(at_start[3] == 0.0)  # the next epoch starts afresh

@@ -1,4 +1,4 @@
-"""The T-junction analysis (seed 004 §4.1): arm detection and the initial-state sweep."""
+"""The T-junction analysis (the CTRNN paper §4.1): arm detection and the initial-state sweep."""
 
 from __future__ import annotations
 

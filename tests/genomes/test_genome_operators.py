@@ -150,7 +150,8 @@ def test_uniform_replacement_draws_fresh_values_for_bits_and_reals() -> None:
 
 
 def test_uniform_replacement_per_individual_changes_one_gene_of_the_chosen() -> None:
-    # seed 002 §2.4.3: 10 % of the new individuals get one randomly chosen gene replaced.
+    # the generality paper §2.4.3: 10 % of the new individuals get one randomly chosen gene
+    # replaced.
     layout = GenomeLayout((Segment("w", "real", 18),))
     pop = np.ones((2000, 18))  # the upper bound: a fresh U(-1, 1) draw differs almost surely
     out = uniform_replacement(pop, layout, np.random.default_rng(4), rate=0.1, per="individual")

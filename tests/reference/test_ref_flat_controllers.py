@@ -1,4 +1,5 @@
-"""R3, R5, R6 (DESIGN §5): flat controllers evolved from their experiment files.
+"""R3, R5, R6 (docs/architecture.md, "Reference experiments"): flat controllers evolved from their
+experiment files.
 
 Slow: run by ``make reference``, never by ``make test``. R3 runs its full budget (3 runs of 50
 generations, a few minutes), and R5 too (10 runs × 100 generations on the kinematic engine:
@@ -9,11 +10,11 @@ generations). Each run goes to ``runs/reference/<experiment>-seed<S>/``; the rep
 mean per generation, wall time, the champion re-scored on fresh epochs) is printed, and the
 assertions are the seeds' results:
 
-- R3 (seed 003 §1.3): best Φ 0.23 ± 0.09 — every run's best at least 0.14;
-- R5 (seed 004 §3): the evolved robot remembers where the reward was (fig. 6) — at least half
+- R3 (the evolution-and-learning chapter §1.3): best Φ 0.23 ± 0.09 — every run's best at least 0.14;
+- R5 (the CTRNN paper §3): the evolved robot remembers where the reward was (fig. 6) — at least half
   of the champions score on epochs starting on either side ("memory", not a "clock": the rule
   of ``benchmarks/seed004_r5.py``);
-- R6 (seed 004 §4): 6 of 10 runs reach 20 of 20 — at least 60 % of the runs.
+- R6 (the CTRNN paper §4): 6 of 10 runs reach 20 of 20 — at least 60 % of the runs.
 """
 
 from __future__ import annotations
@@ -72,7 +73,8 @@ def test_r3_plastic_network_reaches_the_seeds_corridor_fitness():
     for seed in (0, 1, 2):
         rows, _ = _run("plastic_corridor", seed, None)
         bests.append(max(r["best"] for r in rows))
-    print(f"\nR3: best ever {np.mean(bests):.3f} ± {np.std(bests):.3f} (seed 003: 0.23 ± 0.09)")
+    print(f"\nR3: best ever {np.mean(bests):.3f} ± {np.std(bests):.3f} "
+          "(the evolution-and-learning chapter: 0.23 ± 0.09)")
     assert min(bests) >= 0.14
 
 

@@ -8,7 +8,7 @@ network keeps both poles up for 100,000 actions. Published: ESP 3,800 evaluation
 
 Settings here: ``ESPGenerator`` with 5 tanh hidden neurons, one tanh force output, weights in
 [−10, 10]; ESP with 20 members per sub-population × 10 trials (200 networks a generation),
-Cauchy mutation (scale 0.3) at 0.1 per allele, the seed-000 breeding otherwise (elitism 1,
+Cauchy mutation (scale 0.3) at 0.1 per allele, the ESP robots paper's breeding otherwise (elitism 1,
 roulette pairs, crossover 0.75, 2 outsiders), no burst mutation or restarts. Measured on
 seeds 0–9: all solved; 6,201, 4,805, 5,064, 6,685, 12,401, 2,834, 4,828, 10,823, 7,914, 5,013
 evaluations — mean 6,657, median 5,633 (1.5–1.75× the published mean), ≈ 11 min on one core.

@@ -1,11 +1,13 @@
-"""R1 and R2 (DESIGN §5): seed 003 §1.5.1, evolved with the full budgets of the experiment files.
+"""R1 and R2 (docs/architecture.md, "Reference experiments"): the evolution-and-learning chapter
+§1.5.1, evolved with the full budgets of the experiment files.
 
 Slow (minutes): run by ``make reference``, never by ``make test``. Each run goes to
 ``runs/reference/<id>-seed<S>/`` and the report (best and mean per generation, wall time,
 evaluations per second, how many seeds reach the seed's threshold, and the champion re-scored on
 fresh episodes) is printed.
 
-Thresholds (seed 003 figs. 1.18 and 1.20): R1 — best fitness above the maximum without
+Thresholds (the evolution-and-learning chapter figs. 1.18 and 1.20): R1 — best fitness above the
+maximum without
 recharging (the seed's is about 0.55; ours, `phi_ceiling_without_recharge` for the experiment's
 battery and 200 actions of 0.5 s, is 0.40) within 20 generations, with a champion that returns to
 the charger; R2 —

@@ -39,7 +39,8 @@ def act(world: BulletWorld, wheels, gripper, steps: int) -> dict[str, np.ndarray
 
 
 def pick(world: BulletWorld) -> None:
-    """Seed 003's grasp: lower the arm, back until the barrier is on, close, lift."""
+    """The evolution-and-learning chapter's grasp: lower the arm, back until the barrier is on,
+    close, lift."""
     obs = act(world, [0, 0], [1, 0], 11)
     assert obs["gripper_state"][0, 0, 0] == pytest.approx(1.0) and obs["barrier"][0, 0, 0] == 0
     for _ in range(30):

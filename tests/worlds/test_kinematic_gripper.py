@@ -27,7 +27,7 @@ control_dt: 0.1
 physics_dt: 0.01
 """
 
-# (wheels, gripper, steps): seed 003's grasp, then carry out and release
+# (wheels, gripper, steps): the evolution-and-learning chapter's grasp, then carry out and release
 SCRIPT = [
     ([0, 0], [1, 0], 11),  # lower the arm
     ([-0.2, -0.2], [1, 0], 8),  # back until the object is between the fingers

@@ -1,4 +1,4 @@
-"""Seed 004's set-up: a robot on a line, a linear camera, trials within an episode."""
+"""The CTRNN paper's set-up: a robot on a line, a linear camera, trials within an episode."""
 
 from __future__ import annotations
 

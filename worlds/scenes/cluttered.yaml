@@ -1,7 +1,7 @@
 name: cluttered
 description: >
   A cramped Khepera arena with cylinders and boxes, for training and testing
-  obstacle avoidance (seed 003 fig. 1.17: the avoidance module learns within
+  obstacle avoidance (the evolution-and-learning chapter fig. 1.17: the avoidance module learns within
   the first minutes).
 arena:
   size: [0.50, 0.40]

@@ -1,6 +1,6 @@
 name: collect
 description: >
-  Seed 003 §1.5.1 stage 2: the recharge arena with low walls and small (10 mm)
+  The evolution-and-learning chapter §1.5.1 stage 2: the recharge arena with low walls and small (10 mm)
   objects to collect; the Khepera carries the gripper module. Objects released
   over the walls fall outside the arena.
 arena:

@@ -1,6 +1,6 @@
 name: collect_large
 description: >
-  Seed 003 fig. 1.21: the collect arena with 25 mm objects instead of 10 mm,
+  The evolution-and-learning chapter fig. 1.21: the collect arena with 25 mm objects instead of 10 mm,
   for identify to re-adapt to.
 arena:
   size: [0.60, 0.45]

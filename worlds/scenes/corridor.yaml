@@ -1,6 +1,6 @@
 name: corridor
 description: >
-  Seed 003 §1.3 (fig. 1.6, 1.8): a looping corridor about 60 x 50 cm outside,
+  The evolution-and-learning chapter §1.3 (fig. 1.6, 1.8): a looping corridor about 60 x 50 cm outside,
   around an inner block, for obstacle avoidance with straight, fast motion.
 arena:
   size: [0.60, 0.50]

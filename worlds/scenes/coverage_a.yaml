@@ -1,6 +1,6 @@
 name: coverage_a
 description: >
-  Seed 002 (fig. 1.a): a 3 x 3 m square with large open spaces, for the
+  The generality paper (fig. 1.a): a 3 x 3 m square with large open spaces, for the
   coverage task of the Type 1 robot, which always starts at the top left.
 arena:
   size: [3.0, 3.0]

@@ -1,6 +1,6 @@
 name: line
 description: >
-  Seed 004 §3 (fig. 2): a rectangular arena with a light bulb at the left end
+  The CTRNN paper §3 (fig. 2): a rectangular arena with a light bulb at the left end
   and a black vertical stripe on the right wall. A reward zone (a half circle
   against the end wall) lies at one end; tasks choose and switch the side.
   The robot moves only back and forth on the middle line, one motor driving

@@ -1,6 +1,6 @@
 name: recharge
 description: >
-  Seed 003 §1.5.1 stage 1: a walled Khepera arena with a battery charger in one
+  The evolution-and-learning chapter §1.5.1 stage 1: a walled Khepera arena with a battery charger in one
   corner and a light source above it.
 arena:
   size: [0.60, 0.45]

@@ -1,6 +1,6 @@
 name: tmaze
 description: >
-  Seed 004 §4 (fig. 7): a T-maze. The robot starts at the foot of the stem; a
+  The CTRNN paper §4 (fig. 7): a T-maze. The robot starts at the foot of the stem; a
   reward zone lies at the end of one arm and, from the second trial of an
   epoch on, a poison zone at the end of the other. Tasks switch the zones.
 arena:

@@ -1,4 +1,5 @@
-"""Seed 003's navigation fitness Φ (§1.3 / §1.5.1) and its collecting variant.
+"""The evolution-and-learning chapter's navigation fitness Φ (§1.3 / §1.5.1) and its collecting
+variant.
 
 - ``phi``: Φ = V (1 − √Δv) (1 − i) per action, with V = (|l| + |r|) / 2 the mean absolute wheel
   speed, Δv = |l − r| / 2 the wheel-speed difference (commands in [−1, 1], i.e. the seed's
@@ -68,7 +69,7 @@ class ObjectLedger:
 
 @dataclass
 class PhiTask(Task):
-    """Seed 003's navigation fitness Φ (eq. 1.1), accumulated per action.
+    """The evolution-and-learning chapter's navigation fitness Φ (eq. 1.1), accumulated per action.
 
     Attributes:
         life: Actions the life is normalised by; set by the evaluator to the episode's steps.
@@ -193,12 +194,14 @@ class Battery(Protocol):
 
 
 def phi_ceiling_without_recharge(battery: Battery, control_dt: float, steps: int) -> float:
-    """The most Φ a robot that never recharges can score: seed 003's "maximum without recharging".
+    """The most Φ a robot that never recharges can score: the evolution-and-learning chapter's
+    "maximum without recharging".
 
     Φ per action is at most V, the mean absolute wheel command (Δv = 0, no IR lit), and a robot
     driving at V lives ``battery.seconds_of_life(V) / control_dt`` actions of the ``steps`` the
     life is normalised by; the bound is the best V. Evolution can only beat it by recharging. It
-    depends on the action time: with seed 003's 40–60 s battery and 200 actions it is 0.40 at
+    depends on the action time: with the evolution-and-learning chapter's 40–60 s battery and 200
+    actions it is 0.40 at
     0.5 s per action and 0.67 at 0.3 s.
     """
     speeds = np.linspace(0.0, 1.0, 1001)

@@ -1,4 +1,5 @@
-"""Seed 004's reward-zone tasks (§3, §4) for episodes of trials (:mod:`evosub.worlds.episode`)."""
+"""The CTRNN paper's reward-zone tasks (§3, §4) for episodes of trials
+(:mod:`evosub.worlds.episode`)."""
 
 from __future__ import annotations
 
@@ -12,7 +13,7 @@ from evosub.worlds.tasks.base import Bounds, Task, TaskError
 
 @dataclass
 class RewardTimeTask(Task):
-    """Seed 004 §3: time on the reward zone, balanced between its two positions.
+    """The CTRNN paper §3: time on the reward zone, balanced between its two positions.
 
     Per epoch, ``f_k`` counts the steps spent on the reward zone in trials whose reward is
     alternative ``k``; the epoch scores ``(f_0 + f_1 − |f_0 − f_1|) / life`` (``life`` = the
@@ -55,7 +56,7 @@ class RewardTimeTask(Task):
 
 @dataclass
 class RewardEndTask(Task):
-    """Seed 004 §4: the number of trials an individual ends inside the reward zone.
+    """The CTRNN paper §4: the number of trials an individual ends inside the reward zone.
 
     Stepping on an enabled poison zone kills the robot: it scores nothing for the rest of the
     epoch (and the epoch's remaining steps are skipped once every entry is dead). Summed over

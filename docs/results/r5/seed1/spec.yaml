@@ -42,7 +42,7 @@ episode:
     switch_after: 3
   poison: null
   engine: kinematic
-description: "Seed 004 \xA73 (R5): a \"simple reinforcement learning task\" solved\
+description: "The CTRNN paper \xA73 (R5): a \"simple reinforcement learning task\" solved\
   \ by a CTRNN without any synaptic change. A Khepera on a line between a light bulb\
   \ (left) and a black stripe (right) must find which end the reward zone is at, go\
   \ there and stay, and remember it: the zone stays put for 3 trials, then moves to\
