@@ -91,7 +91,8 @@ class ProgressDisplay:
         if self.quiet:
             return
         now = self.clock()
-        if self._task is None or self._task[0] != label:
+        new = self._task is None or self._task[0] != label
+        if new:
             self.finish()
             self._task = (label, now, now)
             if self.tty:
@@ -101,7 +102,10 @@ class ProgressDisplay:
         if self._bar is not None:
             self._bar.total = total
             self._bar.n = min(done, total)
-            self._bar.refresh() if done >= total else self._bar.update(0)
+            if new or done >= total:
+                self._bar.refresh()
+            else:
+                self._bar.update(0)  # redrawn at most every mininterval
             return
         name, start, last = self._task
         if now - last >= self.every and 0 < done < total:
