@@ -107,6 +107,7 @@ class ProgressDisplay:
             else:
                 self._bar.update(0)  # redrawn at most every mininterval
             return
+        assert self._task is not None
         name, start, last = self._task
         if now - last >= self.every and 0 < done < total:
             left = (now - start) * (total - done) / done

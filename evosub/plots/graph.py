@@ -16,6 +16,7 @@ from pathlib import Path
 
 import networkx as nx
 import numpy as np
+from matplotlib.artist import Artist
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
@@ -74,7 +75,7 @@ def graph_png(
                                style="dashed", edge_color="#aaaaaa", **common)
     nx.draw_networkx_edges(graph, pos, edgelist=solid, arrowsize=15, width=1.5,
                            edge_color="#111111", **common)
-    handles = [Line2D([0], [0], color="#111111", lw=1.5, label=LINK)]
+    handles: list[Artist] = [Line2D([0], [0], color="#111111", lw=1.5, label=LINK)]
     if evolvable is not None:
         handles.append(Line2D([0], [0], color="#aaaaaa", lw=0.8, ls="--", label=ABSENT))
     handles += [Patch(color=colour_of[members[0]], label=f"drives {group}")

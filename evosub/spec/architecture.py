@@ -157,7 +157,7 @@ def check_architecture(spec: ArchitectureSpec, source: Source, path: tuple = ())
             if end not in names:
                 raise source.error(
                     (*path, "links", i, key),
-                    f"link to unknown module {end!r} ({unknown_name_hint(end, names)})",
+                    f"link to unknown module {end!r} ({unknown_name_hint(end, list(names))})",
                 )
 
 
