@@ -121,6 +121,10 @@ def _evolve_sweep(args: argparse.Namespace) -> int:
     """``evolve --seeds``: one run per seed and the sweep's summary (:mod:`.sweep`)."""
     if args.seed is not None:
         raise SpecError("--seed", 0, "", "give --seed or --seeds, not both")
+    if args.force:
+        raise SpecError("--force", 0, "", "a sweep keeps what it finds (finished seeds are "
+                                          "skipped, a started one resumed): remove the sweep "
+                                          "folder to start it again")
     seeds = parse_seeds(args.seeds)
 
     def make(seed: int) -> Experiment:

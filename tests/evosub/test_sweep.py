@@ -68,10 +68,12 @@ def test_a_sweep_is_one_run_per_seed_and_resumes_where_it_stopped(tmp_path, caps
     assert (out / "fitness.png").read_bytes()[:4] == b"\x89PNG"
 
 
-def test_seed_and_seeds_together_are_refused(tmp_path, capsys):
+def test_flags_a_sweep_cannot_honour_are_refused(tmp_path, capsys):
     out = tmp_path / "x"
     assert main(["evolve", "recharge", "--seed", "1", "--seeds", "0-1", "--out", str(out)]) == 2
     assert capsys.readouterr().err.strip() == "--seed: give --seed or --seeds, not both"
+    assert main(["evolve", "recharge", "--seeds", "0-1", "--force", "--out", str(out)]) == 2
+    assert capsys.readouterr().err.startswith("--force: a sweep keeps what it finds")
     assert not out.exists()
 
 
