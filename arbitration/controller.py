@@ -13,7 +13,8 @@ One control step (``step(obs)``):
    the winner deferred or produced a non-finite row, else its default (wheels stop, gripper
    hold).
 
-Weighted links (seed 003 footnote 8): with ``weighted=True`` the link matrix is float,
+Weighted links (the evolution-and-learning chapter, footnote 8): with ``weighted=True`` the link
+matrix is float,
 ``w[a, b]`` the strength of a's influence on b (negative inhibits, positive excites); b's
 activation becomes ``sigmoid(logit(level_b) + Σ_a w[a, b] · active_a(t−1))`` — the
 architecture is then a recurrent network — and arbitration uses no suppression edges:
@@ -343,9 +344,15 @@ class Controller:
     def from_dict(cls, data: Mapping[str, Any]) -> Controller:
         """Rebuild a controller saved by :meth:`to_dict` (numpy + networkx only).
 
+        ``data`` may also be a whole ``champion.json`` of a run folder, which holds the
+        champion's controller under ``"controller"`` beside its genome and scores: a user who
+        loads the file they were told holds the champion gets the champion.
+
         Raises:
             ValueError: for an unknown schema version.
         """
+        if "schema" not in data and isinstance(data.get("controller"), Mapping):
+            data = data["controller"]
         parts = decode_controller(data)
         return cls(
             parts.modules,

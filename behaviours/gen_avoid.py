@@ -1,4 +1,5 @@
-"""Obstacle avoidance that learns during life (seed 003 §1.5.1, fig. 1.17).
+"""Obstacle avoidance that learns during life (the evolution-and-learning chapter §1.5.1, fig.
+1.17).
 
 An adaptive network maps the 8 IR activations to one of four actions (forward, turn
 left, turn right, back). Its local policy is to minimise the proximity activation: after an
@@ -43,11 +44,11 @@ class AvoidLearner(Generator):
         window: Moving-window size of the performance indicator (seed: 30).
         speed: Wheel speed of forward/back; ``turn``: wheel speed of the turns.
         near: The module is idle (inactive, :meth:`idle`) where no IR reading exceeds
-            this: seed 003 §1.5.1's Obstacle-Avoidance reads only the "proximity sensors"
+            this: the evolution-and-learning chapter §1.5.1's Obstacle-Avoidance reads only the "proximity sensors"
             and its policy is "the minimization of the activation level of the proximity
             sensors" — with nothing near there is nothing to minimise, so it has no
             free-space behaviour. 0.05: above the IR noise, about 4 cm from a wall on the
-            calibrated Khepera response (our choice; the seed gives no number).
+            calibrated Khepera response (our choice; the paper gives no number).
     """
 
     stochastic = True

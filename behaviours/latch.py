@@ -20,7 +20,8 @@ from evosub.behaviours.generators import Generator
 class Latch:
     """What keeps a module's activation up, or down, besides its network: the stock latches.
 
-    A behaviour started is a behaviour finished (seed 003 §1.5.1: recharge "until full",
+    A behaviour started is a behaviour finished (the evolution-and-learning chapter §1.5.1:
+    recharge "until full",
     a grasp not dropped halfway). Applied after the network, in this order:
 
     1. where *held*, the level is at least ``latch_level`` — ``hold="busy"``: the
@@ -31,7 +32,7 @@ class Latch:
 
     With ``exclusive``, a held module is also *locked* (:meth:`holds`): arbitration lets
     nothing inhibit it and gives it every resource it drives, so no other module can break
-    it off. Recharge is exclusive: seed 003 §1.5.1's Recharge "freezes every motor activity
+    it off. Recharge is exclusive: the evolution-and-learning chapter §1.5.1's Recharge "freezes every motor activity
     until the battery charge indicator is on the full zone" — a robot that could be pulled
     off the charger would top up in sips.
 

@@ -59,18 +59,21 @@ def _epoch_index(text: str) -> int:
 
 
 def _replay(args: argparse.Namespace) -> int:
+    from evosub.commands.progress import ProgressDisplay
     from evosub.commands.replay import replay
-    from evosub.commands.runs import is_run_folder, run_replay
+    from evosub.commands.runs import run_replay
     from evosub.spec.experiment import load_experiment
+    from evosub.spec.stock import run_folder_or_experiment
 
-    if is_run_folder(args.file):
+    if run_folder_or_experiment(args.file) == "run":
         return run_replay(args)
     if args.out is None:
         print("evosub replay: --out is required for an experiment file", file=sys.stderr)
         return EXIT_BAD_INPUT
     experiment = load_experiment(args.file)
     result = replay(experiment, args.out, seed=args.seed, steps=args.steps, gif=args.gif,
-                    trace=args.trace, epoch=args.epoch, engine=args.engine)
+                    trace=args.trace, epoch=args.epoch, engine=args.engine,
+                    display=ProgressDisplay(quiet=args.quiet, verbose=args.verbose))
     for line in result.lines(experiment.spec.name):
         print(line)
     for f in result.files:
@@ -79,11 +82,12 @@ def _replay(args: argparse.Namespace) -> int:
 
 
 def _graph(args: argparse.Namespace) -> int:
-    from evosub.commands.runs import is_run_folder, run_graph
+    from evosub.commands.runs import run_graph
     from evosub.plots.graph import graph_png
     from evosub.spec.experiment import load_experiment
+    from evosub.spec.stock import run_folder_or_experiment
 
-    if is_run_folder(args.file):
+    if run_folder_or_experiment(args.file) == "run":
         return run_graph(args)
     experiment = load_experiment(args.file)
     controller = experiment.make_controller()
@@ -103,6 +107,7 @@ def _graph(args: argparse.Namespace) -> int:
 
 def _pretrain(args: argparse.Namespace) -> int:
     from evosub.commands.pretrain import pretrain
+    from evosub.commands.progress import ProgressDisplay
     from evosub.spec.experiment import load_experiment
 
     experiment = load_experiment(args.file)
@@ -114,6 +119,7 @@ def _pretrain(args: argparse.Namespace) -> int:
             batch=args.batch,
             seed=args.seed,
             modules=args.module,
+            display=ProgressDisplay(quiet=args.quiet, verbose=args.verbose),
         )
     except ValueError as exc:
         print(f"{args.file}: {exc}", file=sys.stderr)
@@ -135,11 +141,17 @@ def _pretrain(args: argparse.Namespace) -> int:
 
 
 def _export(args: argparse.Namespace) -> int:
-    from evosub.commands.export import export_experiment
+    from evosub.commands.export import export_experiment, export_run
     from evosub.spec.experiment import load_experiment
+    from evosub.spec.stock import run_folder_or_experiment
 
-    path = export_experiment(load_experiment(args.file), args.output)
-    print(f"wrote {path} (load it with evosub.arbitration.Controller.from_dict)")
+    if run_folder_or_experiment(args.file) == "run":
+        path = export_run(args.file, args.output)
+        what = "the run's champion"
+    else:
+        path = export_experiment(load_experiment(args.file), args.output)
+        what = "the architecture as written"
+    print(f"wrote {path}: {what} (load it with evosub.arbitration.Controller.from_dict)")
     return 0
 
 
@@ -206,13 +218,15 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--module", action="append", help="only this module (repeatable)")
     p.set_defaults(func=_pretrain)
 
-    p = sub.add_parser("export", help="write an architecture as JSON for embedding")
-    p.add_argument("file", help="an experiment YAML file (or a stock experiment name)")
+    p = sub.add_parser("export", help="write an architecture (or a run's champion) as JSON "
+                                      "for embedding")
+    p.add_argument("file", help="an experiment YAML file, a stock experiment name, or a run "
+                                "folder")
     p.add_argument("-o", "--output", default="controller.json", help="JSON file to write")
     p.set_defaults(func=_export)
 
     p = sub.add_parser("demo", help="drive a scripted Braitenberg robot and record it")
-    p.add_argument("--out", default="runs/default", help="output folder (default: runs/default)")
+    p.add_argument("--out", default="runs/demo", help="output folder (default: runs/demo)")
     p.add_argument("--scene", default="recharge", help="stock scene name or YAML path")
     p.add_argument("--seconds", type=float, default=60.0, help="simulated seconds (default 60)")
     p.add_argument("--seed", type=int, default=0, help="episode seed (default 0)")
@@ -247,6 +261,8 @@ class _StderrHandler(logging.Handler):
     """Writes to whatever ``sys.stderr`` is when a record arrives (tests swap it)."""
 
     def emit(self, record: logging.LogRecord) -> None:
+        if record.name.startswith("evosub.progress"):
+            return  # the progress display has shown it already; the run's log keeps it
         try:
             print(self.format(record), file=sys.stderr)
         except Exception:  # noqa: BLE001 - logging must never raise

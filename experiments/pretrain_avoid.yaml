@@ -1,6 +1,6 @@
 name: pretrain_avoid
 description: >
-  Seed 003 §1.5.1: the obstacle-avoidance module is trained before evolution,
+  The evolution-and-learning chapter §1.5.1: the obstacle-avoidance module is trained before evolution,
   on its own ("Both the Wander and Obstacle-Avoidance modules were separately
   trained before evolution"; fig. 1.17: its reinforcement, averaged over a
   moving window, climbs above zero within the first minutes). Avoid alone
@@ -10,7 +10,7 @@ description: >
 world: recharge
 episode:
   engine: kinematic
-  # the recharge experiment's control period (one action every 0.3 s)
+  # the recharge experiment's control period (one action every 0.35 s)
   control_dt: 0.35
   steps: 2000
   seed: 3

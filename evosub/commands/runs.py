@@ -15,7 +15,9 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from evosub.commands.replay import REPLAY_ENGINE, replay
+from evosub.commands.progress import ProgressDisplay
+from evosub.commands.replay import REPLAY_ENGINE, check_epoch, replay
+from evosub.commands.sweep import is_sweep, parse_seeds, plot_sweep, sweep, sweep_runs
 from evosub.errors import SpecError
 from evosub.plots.fitness import fitness_png
 from evosub.plots.graph import graph_png
@@ -63,6 +65,10 @@ def prepare_experiment(
     if generations is not None:
         assignments.append(f"evolution.generations={generations}")
     spec, source = load_with_overrides(ExperimentSpec, path, assignments)
+    if population is not None and spec.evolution.optimiser == "esp":
+        raise SpecError("--population", 0, "", f"{path.name} evolves with ESP, which has no "
+                        "single population: set the members of each sub-population with "
+                        "--set evolution.esp.population=N")
     if generations is not None and spec.stages:
         spec = replace(spec, stages=tuple(replace(s, generations=generations) for s in spec.stages))
     experiment = check_experiment(spec, source, path)
@@ -81,14 +87,9 @@ def prepare_experiment(
     )
 
 
-def _progress(row: dict[str, Any]) -> None:
-    rate = row["evaluations"] / row["seconds"] if row["seconds"] > 0 else float("inf")
-    print(
-        f"[{row['stage']}] generation {row['generation'] + 1}/{row['of']}  best {row['best']:.4f}"
-        f"  mean {row['mean']:.4f}  best ever {row['best_ever']:.4f}  {rate:.1f} evals/s",
-        file=sys.stderr,
-        flush=True,
-    )
+def display(args: argparse.Namespace) -> ProgressDisplay:
+    """The progress display the command line's ``-q`` / ``-v`` ask for."""
+    return ProgressDisplay(quiet=args.quiet, verbose=args.verbose)
 
 
 def _report(summary: Any) -> None:
@@ -102,12 +103,13 @@ def _report(summary: Any) -> None:
 
 
 def cmd_evolve(args: argparse.Namespace) -> int:
+    if args.seeds is not None:
+        return _evolve_sweep(args)
     experiment = prepare_experiment(args.file, args.set, args.seed, args.generations,
                                     args.population, args.stage)
     out = args.out or str(Path("runs") / experiment.spec.name)
-    progress = None if args.quiet else _progress
     try:
-        summary = evolve(experiment, out, workers=args.workers, progress=progress,
+        summary = evolve(experiment, out, workers=args.workers, progress=display(args).evolution,
                          force=args.force)
     except KeyboardInterrupt:
         return _interrupted(out)
@@ -115,10 +117,41 @@ def cmd_evolve(args: argparse.Namespace) -> int:
     return 0
 
 
+def _evolve_sweep(args: argparse.Namespace) -> int:
+    """``evolve --seeds``: one run per seed and the sweep's summary (:mod:`.sweep`)."""
+    if args.seed is not None:
+        raise SpecError("--seed", 0, "", "give --seed or --seeds, not both")
+    if args.force:
+        raise SpecError("--force", 0, "", "a sweep keeps what it finds (finished seeds are "
+                                          "skipped, a started one resumed): remove the sweep "
+                                          "folder to start it again")
+    seeds = parse_seeds(args.seeds)
+
+    def make(seed: int) -> Experiment:
+        return prepare_experiment(args.file, args.set, seed, args.generations, args.population,
+                                  args.stage)
+
+    first = make(seeds[0])  # every check before anything is written
+    out = Path(args.out or Path("runs") / f"{first.spec.name}-sweep")
+    show = display(args)
+    try:
+        rows = sweep(make, seeds, out, workers=args.workers, display=show)
+    except KeyboardInterrupt:
+        print(f"interrupted; continue the sweep with the same command (finished seeds are "
+              f"skipped, the one in progress resumed): {out}", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    for row in rows:
+        print(f"seed {row['seed']}: best {row['best_fitness']:.4f}, champion "
+              f"{row['champion_score']:.4f} ({row['generations']} generations)")
+    for name in ("sweep.csv", "sweep.md", "fitness.png"):
+        print(f"  {out / name}")
+    return 0
+
+
 def cmd_resume(args: argparse.Namespace) -> int:
     try:
         summary = resume(args.dir, workers=args.workers, generations=args.generations,
-                         progress=None if args.quiet else _progress)
+                         progress=display(args).evolution)
     except KeyboardInterrupt:
         return _interrupted(args.dir)
     _report(summary)
@@ -142,6 +175,7 @@ def run_replay(args: argparse.Namespace) -> int:
     )
     seed = experiment.spec.episode.seed if args.seed is None else args.seed
     epoch = getattr(args, "epoch", 0)
+    check_epoch(epoch, setup.plan.epochs, str(args.file))
     engine = getattr(args, "engine", None) or REPLAY_ENGINE
     if engine not in ENGINES:
         raise SpecError("--engine", 0, "", unknown_engine(engine))
@@ -150,7 +184,7 @@ def run_replay(args: argparse.Namespace) -> int:
         out = Path(args.out) if args.out else Path(args.file) / "replay"
         result = replay(experiment, out, seed=seed, steps=args.steps, gif=args.gif,
                         controller=champion.controller(), trace=getattr(args, "trace", False),
-                        epoch=epoch, engine=engine)
+                        epoch=epoch, engine=engine, display=display(args))
     scored = setup if args.steps is None else setup.with_steps(args.steps)
     evaluator = ChunkEvaluator(replace(scored, engine=engine))
     try:
@@ -187,6 +221,13 @@ def run_graph(args: argparse.Namespace) -> int:
 
 
 def cmd_plot(args: argparse.Namespace) -> int:
+    thresholds = {f"{v:g}": v for v in args.threshold or []}
+    if len(args.dirs) == 1 and is_sweep(args.dirs[0]):
+        path = plot_sweep(args.dirs[0], args.output, args.title, thresholds)
+        for seed, rows in sweep_runs(args.dirs[0]):
+            print(f"seed {seed}: {len(rows)} generation(s), last best {rows[-1]['best']:.4f}")
+        print(f"wrote {path}")
+        return 0
     runs = [RunFolder(d).read_metrics() for d in args.dirs]
     if len(args.dirs) == 1:
         out = Path(args.output) if args.output else Path(args.dirs[0]) / "fitness.png"
@@ -194,7 +235,6 @@ def cmd_plot(args: argparse.Namespace) -> int:
     else:
         out = Path(args.output or "fitness.png")
         title = f"best and mean fitness, median and IQR over {len(runs)} runs"
-    thresholds = {f"{v:g}": v for v in args.threshold or []}
     path = fitness_png(out, runs, title=args.title or title, thresholds=thresholds)
     for d, rows in zip(args.dirs, runs):
         last = rows[-1] if rows else None
@@ -222,6 +262,9 @@ def add_commands(sub: Any) -> None:
     p.add_argument("file", help="an experiment YAML file (or a stock experiment name)")
     p.add_argument("--out", default=None, help="run folder (default runs/<experiment name>)")
     p.add_argument("--seed", type=int, default=None, help="run seed (evolution.seed)")
+    p.add_argument("--seeds", default=None, metavar="LIST",
+                   help="a sweep: one run per seed (e.g. 0-9 or 0,3,7) in OUT/seed-S, and a "
+                        "summary; re-running it skips finished seeds")
     p.add_argument("--generations", type=int, default=None, help="generations of every stage")
     p.add_argument("--population", type=int, default=None, help="population size")
     p.add_argument("--workers", type=positive_int, default=1,
@@ -241,7 +284,8 @@ def add_commands(sub: Any) -> None:
     p.set_defaults(func=cmd_resume)
 
     p = sub.add_parser("plot", help="fitness curves of one or more run folders")
-    p.add_argument("dirs", nargs="+", help="run folders (several: median and IQR)")
+    p.add_argument("dirs", nargs="+",
+                   help="run folders (several: median and IQR), or one sweep folder")
     p.add_argument("-o", "--output", default=None,
                    help="PNG (default DIR/fitness.png, or fitness.png for several runs)")
     p.add_argument("--threshold", type=float, action="append", help="reference line (repeatable)")
@@ -249,10 +293,5 @@ def add_commands(sub: Any) -> None:
     p.set_defaults(func=cmd_plot)
 
 
-def is_run_folder(path: str) -> bool:
-    """``evosub replay`` and ``graph`` take a run folder or an experiment file."""
-    return Path(path).is_dir()
-
-
-__all__ = ["SpecError", "add_commands", "is_run_folder", "prepare_experiment", "run_graph",
+__all__ = ["SpecError", "add_commands", "prepare_experiment", "run_graph",
            "run_replay"]

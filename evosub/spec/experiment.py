@@ -26,6 +26,7 @@ from evosub.spec.evolution import (
 )
 from evosub.spec.reader import load
 from evosub.spec.scenes import load_scene, scene_path
+from evosub.spec.smoke import smoke_budget
 from evosub.spec.stock import find, stock_names
 from evosub.worlds.engines import (
     DEFAULT_ENGINE,
@@ -45,10 +46,11 @@ from evosub.worlds.tasks import TASKS
 class EpisodeSpec:
     """How long an episode lasts, how it is timed, and what trials it is made of.
 
-    ``control_dt`` (if given) replaces the scene's: seed 003 runs its Khepera
+    ``control_dt`` (if given) replaces the scene's: the evolution-and-learning chapter runs its
+    Khepera
     at one action every few hundred milliseconds, the scenes at 10 Hz.
 
-    Seed 004's episodes (:mod:`evosub.worlds.episode`): ``epochs`` independent epochs
+    The CTRNN paper's episodes (:mod:`evosub.worlds.episode`): ``epochs`` independent epochs
     (every state re-initialised; each its own batch entry) of ``trials`` trials
     of ``steps`` control steps each — or ``trial_steps``, one length per trial
     (the T-maze's ``[360, 180, 180, 180, 180]``) — with the robot re-placed
@@ -252,7 +254,10 @@ def load_experiment(name_or_path: str | Path) -> Experiment:
 
 def check_experiment(spec: ExperimentSpec, source: Source, path: Path) -> Experiment:
     """Resolve and check a parsed experiment: its architecture, the world of every stage, and
-    what the optimiser needs — every check a run needs, before anything is evaluated."""
+    what the optimiser needs — every check a run needs, before anything is evaluated.
+
+    Under ``EVOSUB_SMOKE`` the budget is first cut to a smoke test's (:mod:`evosub.spec.smoke`)."""
+    spec = smoke_budget(spec)
     check_architecture(spec.architecture, source, ("architecture",))
     for key, message in stage_problems(spec.stages, spec.architecture.names):
         raise source.error(("stages", *key), message)

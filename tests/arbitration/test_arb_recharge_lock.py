@@ -1,5 +1,5 @@
 """Recharge's latch is exclusive: once recharge has control on the charger nothing breaks it
-off before the battery is full (seed 003 §1.5.1, "freezes every motor activity until the
+off before the battery is full (the evolution-and-learning chapter §1.5.1, "freezes every motor activity until the
 battery charge indicator is on the full zone")."""
 
 from __future__ import annotations

@@ -72,7 +72,7 @@ def test_recharge_drives_all_motors_and_defers_them():
 
 
 def test_avoid_is_idle_where_nothing_is_near_whatever_its_genes():
-    """Seed 003 §1.5.1: avoid reads the proximity sensors and minimises their activation; with
+    """The evolution-and-learning chapter §1.5.1: avoid reads the proximity sensors and minimises their activation; with
     nothing near it has nothing to do — even genes that say "always active" leave it off."""
     from evosub.behaviours import AVOID
 

@@ -1,8 +1,8 @@
 name: recharge
 description: >
-  Seed 003 §1.5.1 stage 1: a walled Khepera arena with a battery charger in one
+  The evolution-and-learning chapter §1.5.1 stage 1: a walled Khepera arena with a battery charger in one
   corner and a light source above it.
-# Choices where the seed is silent (issue 11; docs/results/README.md "R1", hand-set
+# Choices where the paper is silent (issue 11; docs/results/README.md "R1", hand-set
 # strategies): a 60 x 45 cm arena; the charger in a corner, 8 cm from both walls, with the
 # light above it; a Khepera with a real robot's IR response (khepera_calibrated: steep and
 # saturating near contact, from sampled Khepera readings), so that IR reads near zero in the
