@@ -19,6 +19,7 @@ from collections.abc import Callable
 import numpy as np
 
 from evosub import __version__
+from evosub.commands.arguments import Parser, add_commands
 from evosub.errors import SpecError
 
 EXIT_BAD_INPUT = 2
@@ -45,17 +46,6 @@ def _demo(args: argparse.Namespace) -> int:
     for f in result.files:
         print(f"  wrote {f}")
     return 0
-
-
-def _epoch_index(text: str) -> int:
-    """``--epoch``: an epoch index, 0 or more (argparse reports anything else, exit 2)."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {text!r}") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {value}")
-    return value
 
 
 def _replay(args: argparse.Namespace) -> int:
@@ -143,8 +133,32 @@ def _export(args: argparse.Namespace) -> int:
     return 0
 
 
+def _evolve(args: argparse.Namespace) -> int:
+    from evosub.commands.runs import cmd_evolve
+
+    return cmd_evolve(args)
+
+
+def _resume(args: argparse.Namespace) -> int:
+    from evosub.commands.runs import cmd_resume
+
+    return cmd_resume(args)
+
+
+def _plot(args: argparse.Namespace) -> int:
+    from evosub.commands.runs import cmd_plot
+
+    return cmd_plot(args)
+
+
+def _assess(args: argparse.Namespace) -> int:
+    from evosub.commands.assess import cmd_assess
+
+    return cmd_assess(args)
+
+
 def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = Parser(
         prog="evosub",
         description="Evolved subsumption-style behaviour architectures for mobile robots.",
         allow_abbrev=False,
@@ -155,69 +169,11 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("-v", "--verbose", action="store_true",
                         help="also log what evosub does (resumes, targets, workers)")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    from evosub.commands.runs import add_commands
-
-    add_commands(sub)  # evolve, resume, plot
-    from evosub.commands.assess import add_command as add_assess
-
-    add_assess(sub)
-
-    p = sub.add_parser("validate", help="check an experiment, scene or robot model file")
-    p.add_argument("file", help="a YAML file, or a stock experiment, scene or robot name")
-    p.set_defaults(func=_validate)
-
-    p = sub.add_parser("replay", help="run an architecture (or a run's champion) and record it")
-    p.add_argument("file", help="an experiment YAML file, a stock experiment name, or a run folder")
-    p.add_argument("--out", default=None, help="output folder (default DIR/replay for a run)")
-    p.add_argument("--seed", type=int, default=None, help="episode seed (default: the file's)")
-    p.add_argument("--steps", type=int, default=None,
-                   help="one trial of this many control steps (default: the file's episode)")
-    p.add_argument("--epoch", type=_epoch_index, default=0,
-                   help="which epoch of the episode to play (its reward side; default 0)")
-    p.add_argument("--gif", action="store_true", help="also write episode.gif")
-    p.add_argument("--engine", default=None,
-                   help="engine to replay on (default pybullet, the physics reference)")
-    p.add_argument(
-        "--trace",
-        action="store_true",
-        help="also record the generators' internal state: trace.csv, trace_<module>.png",
-    )
-    p.set_defaults(func=_replay)
-
-    p = sub.add_parser("graph", help="draw an architecture's (or a run's champion's) graph")
-    p.add_argument("file", help="an experiment YAML file, a stock experiment name, or a run folder")
-    p.add_argument(
-        "-o",
-        "--output",
-        default=None,
-        help="PNG to write (default graph.png, or DIR/graph.png for a run)",
-    )
-    p.set_defaults(func=_graph)
-
-    p = sub.add_parser("pretrain", help="train an architecture's adaptive modules alone")
-    p.add_argument("file", help="an experiment YAML file (or a stock experiment name)")
-    p.add_argument("--out", default="runs/pretrain", help="folder for <module>.json")
-    p.add_argument("--steps", type=int, default=None,
-                   help="one trial of this many control steps (default: the file's episode)")
-    p.add_argument("--epoch", type=_epoch_index, default=0,
-                   help="which epoch of the episode to play (its reward side; default 0)")
-    p.add_argument("--batch", type=int, default=8, help="robots trained side by side (default 8)")
-    p.add_argument("--seed", type=int, default=None, help="seed (default: the file's)")
-    p.add_argument("--module", action="append", help="only this module (repeatable)")
-    p.set_defaults(func=_pretrain)
-
-    p = sub.add_parser("export", help="write an architecture as JSON for embedding")
-    p.add_argument("file", help="an experiment YAML file (or a stock experiment name)")
-    p.add_argument("-o", "--output", default="controller.json", help="JSON file to write")
-    p.set_defaults(func=_export)
-
-    p = sub.add_parser("demo", help="drive a scripted Braitenberg robot and record it")
-    p.add_argument("--out", default="runs/default", help="output folder (default: runs/default)")
-    p.add_argument("--scene", default="recharge", help="stock scene name or YAML path")
-    p.add_argument("--seconds", type=float, default=60.0, help="simulated seconds (default 60)")
-    p.add_argument("--seed", type=int, default=0, help="episode seed (default 0)")
-    p.add_argument("--no-gif", action="store_true", help="skip the GIF")
-    p.set_defaults(func=_demo)
+    add_commands(sub, {
+        "evolve": _evolve, "resume": _resume, "plot": _plot, "assess": _assess,
+        "validate": _validate, "replay": _replay, "graph": _graph, "pretrain": _pretrain,
+        "export": _export, "demo": _demo,
+    })
     for command in sub.choices.values():  # "--generation 2" must not pass for --generations
         command.allow_abbrev = False
         # -q / -v work after the command too; SUPPRESS keeps the global value when absent

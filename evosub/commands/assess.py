@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from evosub.commands.replay import REPLAY_ENGINE
+from evosub.commands.arguments import ASSESS_EPISODES, FIRST_SEED, REPLAY_ENGINE
 from evosub.errors import SpecError
 from evosub.files import write_text
 from evosub.run.champion import load_champion
@@ -33,10 +33,6 @@ from evosub.worlds.behaviour import CELL, FULL_CHARGE, Behaviour
 from evosub.worlds.engines import ENGINES, unknown_engine
 from evosub.worlds.scene import SceneSpec
 
-ASSESS_EPISODES = 20
-FIRST_SEED = 1000
-"""Episode seeds from here on: evolution's episodes are ``SeedSequence([run seed, generation,
-individual, trial])``, validation's fresh spawns; a plain integer seed is never one of them."""
 ASSESS_FILE = "assess.json"
 ASSESS_KIND = "evosub.assess"  # written into assess.json: never rename
 ASSESS_SCHEMA = 1
@@ -203,17 +199,3 @@ def cmd_assess(args: argparse.Namespace) -> int:
         print(line)
     print(f"  wrote {write_assessment(result, args.dir)}")
     return 0
-
-
-def add_command(sub: Any) -> None:
-    """Register ``assess`` on the CLI's subparsers (its defaults are this module's)."""
-    p = sub.add_parser("assess", help="a run's champion on fresh episodes: fitness and "
-                       "behaviour (coverage, charger, laps, objects) per episode")
-    p.add_argument("dir", help="run folder")
-    p.add_argument("--episodes", type=int, default=ASSESS_EPISODES,
-                   help=f"fresh episodes, played in one batch (default {ASSESS_EPISODES})")
-    p.add_argument("--engine", default=REPLAY_ENGINE,
-                   help=f"engine to play on (default {REPLAY_ENGINE}, the physics reference)")
-    p.add_argument("--first-seed", type=int, default=FIRST_SEED,
-                   help=f"seed of episode 0; episode i has seed S+i (default {FIRST_SEED})")
-    p.set_defaults(func=cmd_assess)

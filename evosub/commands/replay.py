@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from evosub.arbitration import Controller
+from evosub.commands.arguments import REPLAY_ENGINE
 from evosub.commands.episode import EpisodeTrace, run_episode
 from evosub.files import write_text
 from evosub.plots.trace import trace_png
@@ -36,11 +37,6 @@ from evosub.worlds.recorder import EpisodeRecorder
 from evosub.worlds.scene import SceneSpec
 
 logger = logging.getLogger("evosub")
-
-REPLAY_ENGINE = "pybullet"
-"""Replays run on the physics reference (and its renderer) unless told otherwise: what a
-champion evolved on the kinematic engine does in pybullet is the question a replay answers."""
-
 
 class StateTrace:
     """Every traceable generator's state after each control step, for one batch entry.

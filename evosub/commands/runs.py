@@ -15,7 +15,8 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from evosub.commands.replay import REPLAY_ENGINE, replay
+from evosub.commands.arguments import REPLAY_ENGINE
+from evosub.commands.replay import replay
 from evosub.errors import SpecError
 from evosub.plots.fitness import fitness_png
 from evosub.plots.graph import graph_png
@@ -205,54 +206,10 @@ def cmd_plot(args: argparse.Namespace) -> int:
     return 0
 
 
-def positive_int(text: str) -> int:
-    """An argparse type: an integer >= 1 (anything else is a usage error, exit 2)."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {value}")
-    return value
-
-
-def add_commands(sub: Any) -> None:
-    """Register ``evolve``, ``resume`` and ``plot`` on the CLI's subparsers."""
-    p = sub.add_parser("evolve", help="evolve an experiment's architecture, stage by stage")
-    p.add_argument("file", help="an experiment YAML file (or a stock experiment name)")
-    p.add_argument("--out", default=None, help="run folder (default runs/<experiment name>)")
-    p.add_argument("--seed", type=int, default=None, help="run seed (evolution.seed)")
-    p.add_argument("--generations", type=int, default=None, help="generations of every stage")
-    p.add_argument("--population", type=int, default=None, help="population size")
-    p.add_argument("--workers", type=positive_int, default=1,
-                   help="worker processes (default 1)")
-    p.add_argument("--stage", default=None, help="stop after this stage")
-    p.add_argument("--set", action="append", metavar="KEY.PATH=VALUE",
-                   help="change one setting, e.g. evolution.trials=2 (repeatable)")
-    p.add_argument("--force", action="store_true", help="replace a run already in --out")
-    p.set_defaults(func=cmd_evolve)
-
-    p = sub.add_parser("resume", help="continue a run from its last good checkpoint")
-    p.add_argument("dir", help="run folder")
-    p.add_argument("--generations", type=int, default=None,
-                   help="new budget of the stage in progress (and later stages)")
-    p.add_argument("--workers", type=positive_int, default=1,
-                   help="worker processes (default 1)")
-    p.set_defaults(func=cmd_resume)
-
-    p = sub.add_parser("plot", help="fitness curves of one or more run folders")
-    p.add_argument("dirs", nargs="+", help="run folders (several: median and IQR)")
-    p.add_argument("-o", "--output", default=None,
-                   help="PNG (default DIR/fitness.png, or fitness.png for several runs)")
-    p.add_argument("--threshold", type=float, action="append", help="reference line (repeatable)")
-    p.add_argument("--title", default=None, help="figure title")
-    p.set_defaults(func=cmd_plot)
-
-
 def is_run_folder(path: str) -> bool:
     """``evosub replay`` and ``graph`` take a run folder or an experiment file."""
     return Path(path).is_dir()
 
 
-__all__ = ["SpecError", "add_commands", "is_run_folder", "prepare_experiment", "run_graph",
+__all__ = ["SpecError", "is_run_folder", "prepare_experiment", "run_graph",
            "run_replay"]

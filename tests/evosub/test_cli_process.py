@@ -34,7 +34,33 @@ def test_version_abbreviations_and_worker_counts():
     short = run("evolve", "recharge", "--generation", "2")
     assert short.returncode == 2 and "unrecognized arguments: --generation" in short.stderr
     zero = run("evolve", "recharge", "--workers", "0")
-    assert zero.returncode == 2 and "--workers: expected an integer >= 1, got 0" in zero.stderr
+    assert zero.returncode == 2 and zero.stderr.count("\n") == 1, zero.stderr
+    assert "--workers: expected an integer from 1 to 1000000000, got 0" in zero.stderr
+
+
+def test_validate_loads_neither_the_simulator_nor_the_plotting_library():
+    """``evosub validate`` starts in well under a second and a half: it must not pay for
+    pybullet, numba or matplotlib (seconds of import), which only running commands need."""
+    code = ("import sys; from evosub.cli import main; assert main(['validate', 'recharge']) == 0; "
+            "print(sorted({m.split('.')[0] for m in sys.modules} & "
+            "{'pybullet', 'numba', 'matplotlib', 'imageio'}))")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.splitlines() == ["ok (experiment)", "[]"]
+
+
+def test_bad_flags_are_one_line_naming_what_was_expected():
+    for args, expected in [
+        (("evolve", "recharge", "--seed", "-1"), "--seed: expected an integer from 0 to"),
+        (("replay", "recharge", "--steps", "0"), "--steps: expected an integer from 1 to"),
+        (("demo", "--seconds", "-1"), "--seconds: expected a finite number > 0, got -1"),
+        (("resume", "x", "--generations", "-3"), "--generations: expected an integer from 1"),
+        (("plot", "x", "--threshold", "nan"), "--threshold: expected a finite number, got nan"),
+    ]:
+        done = run(*args)
+        assert done.returncode == 2 and done.stderr.count("\n") == 1, (args, done.stderr)
+        assert expected in done.stderr and "Traceback" not in done.stderr, done.stderr
 
 
 def terminal_sigint() -> None:
