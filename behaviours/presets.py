@@ -21,6 +21,7 @@ from typing import Any
 
 import numpy as np
 
+from evosub.behaviours.generators import Generator
 from evosub.behaviours.latch import Latch
 from evosub.behaviours.module import Module
 from evosub.behaviours.registry import STOCK_GENERATORS, generator_class
@@ -262,6 +263,15 @@ def build_module(type_name: str, /, **config: Any) -> Module:
     generic ``module`` can be declared entirely in data.
     """
     gen = config.get("generator")
+    if gen is not None and not isinstance(gen, Mapping | Generator):
+        raise TypeError(f"generator must be a mapping {{class: …, config: {{…}}}}, got {gen!r}")
     if isinstance(gen, Mapping):
-        config = {**config, "generator": generator_class(gen["class"])(**gen.get("config", {}))}
+        unknown = sorted(set(gen) - {"class", "config"})
+        if unknown or "class" not in gen:
+            raise TypeError(f"generator needs 'class' and may have 'config', got keys "
+                            f"{sorted(gen)}")
+        gen_config = gen.get("config", {})
+        if not isinstance(gen_config, Mapping):
+            raise TypeError(f"generator config must be a mapping, got {gen_config!r}")
+        config = {**config, "generator": generator_class(gen["class"])(**gen_config)}
     return module_factory(type_name)(**config)

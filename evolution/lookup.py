@@ -8,7 +8,9 @@ key the same way.
 
 from __future__ import annotations
 
-from typing import TypeVar
+import inspect
+from collections.abc import Callable, Mapping
+from typing import Any, TypeVar
 
 from evosub.registry import Registry, UnknownNameError
 
@@ -31,3 +33,18 @@ def lookup(registry: Registry[T], name: str, prefix: str = "") -> T:
         return registry.resolve(name)
     except (UnknownNameError, ImportError, TypeError) as exc:
         raise ValueError(f"{prefix}{exc}") from exc
+
+
+def number_params(func: Callable[..., Any], params: Mapping[str, Any], what: str) -> None:
+    """Parameters annotated ``int`` or ``float`` hold numbers (``rate: lots`` is refused here,
+    saying what belongs, rather than as Python's ``could not convert string to float``)."""
+    signature = inspect.signature(func).parameters
+    for name, value in params.items():
+        if name not in signature:
+            continue
+        annotation = str(signature[name].annotation)
+        if annotation == "int" and (isinstance(value, bool) or not isinstance(value, int)):
+            raise ValueError(f"{what}: {name} is {value!r} (expected an integer)")
+        if annotation == "float" and (isinstance(value, bool)
+                                      or not isinstance(value, int | float)):
+            raise ValueError(f"{what}: {name} is {value!r} (expected a number)")

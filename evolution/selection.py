@@ -20,7 +20,7 @@ import numpy as np
 
 from evosub.registry import Registry
 
-from .lookup import lookup
+from .lookup import lookup, number_params
 
 Selection = Callable[[np.ndarray, int, np.random.Generator], np.ndarray]
 
@@ -95,7 +95,8 @@ def rank(
     f = _check(fitness, n)
     s = float(pressure)
     if not 1.0 <= s <= 2.0:
-        raise ValueError(f"rank selection pressure must be in [1, 2], got {pressure}")
+        raise ValueError(f"rank selection pressure must be in [1, 2], got {pressure} "
+                         "(expected a number from 1 to 2)")
     size = f.size
     if size == 1:
         return np.zeros(int(n), dtype=np.int64)
@@ -126,7 +127,8 @@ def truncation(
     f = _check(fitness, n)
     n = int(n)
     if int(k) < 1 or int(copies) < 1:
-        raise ValueError(f"truncation needs k >= 1 and copies >= 1, got k={k}, copies={copies}")
+        raise ValueError(f"truncation needs k >= 1 and copies >= 1, got k={k}, copies={copies} "
+                         "(expected integers >= 1)")
     k = min(int(k), f.size)
     best = np.argsort(-f, kind="stable")[:k]
     # Spread the surplus or deficit round-robin from the best down: whole rounds change every
@@ -147,7 +149,7 @@ def tournament(
     """
     f = _check(fitness, n)
     if int(size) < 1:
-        raise ValueError(f"tournament size must be >= 1, got {size}")
+        raise ValueError(f"tournament size must be >= 1, got {size} (expected an integer >= 1)")
     contestants = rng.integers(0, f.size, size=(int(n), int(size)))
     winner = np.argmax(f[contestants], axis=1)
     return contestants[np.arange(int(n)), winner]
@@ -164,11 +166,19 @@ SELECTIONS: Registry[Callable[..., np.ndarray]] = Registry("selection scheme", {
 })
 
 
-def make_selection(name: str, params: Mapping[str, Any] | None = None) -> Selection:
+SIZE_PARAMS = ("size", "k")
+"""Parameters that count individuals (a tournament's size, truncation's ``k``): at most the
+population, or the scheme silently does something else than the file says."""
+
+
+def make_selection(
+    name: str, params: Mapping[str, Any] | None = None, population: int | None = None
+) -> Selection:
     """Bind a named scheme to its parameters, rejecting unknown names and parameters early.
 
     Why early: a typo in an experiment file should fail when the run starts, not at the first
-    ``tell`` after an hour of evaluations.
+    ``tell`` after an hour of evaluations. With ``population``, the scheme is also run once on
+    a population of that size, so every check it makes of its parameters happens now.
     """
     func = lookup(SELECTIONS, name)
     params = dict(params or {})
@@ -178,6 +188,18 @@ def make_selection(name: str, params: Mapping[str, Any] | None = None) -> Select
     if unknown:
         raise ValueError(
             f"selection {name!r}: unknown parameter(s) {sorted(unknown)}; "
-            f"accepted: {[p.name for p in allowed]}"
+            f"expected: {[p.name for p in allowed]}"
         )
-    return functools.partial(func, **params)
+    number_params(func, params, f"selection {name!r}")
+    select = functools.partial(func, **params)
+    if population is not None:
+        for key in SIZE_PARAMS:
+            value = params.get(key)
+            if isinstance(value, int | float) and not 1 <= value <= population:
+                raise ValueError(f"selection {name!r}: {key} is {value} (expected an integer "
+                                 f"from 1 to the population, {population})")
+        try:
+            select(np.linspace(0.0, 1.0, population), population, np.random.default_rng(0))
+        except (TypeError, ValueError, OverflowError) as exc:
+            raise ValueError(f"selection {name!r}: {exc}") from None
+    return select

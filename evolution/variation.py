@@ -13,9 +13,9 @@ from typing import Any
 
 import numpy as np
 
-from evosub.genomes import CROSSOVERS, MUTATIONS, GenomeLayout
+from evosub.genomes import CROSSOVERS, MUTATIONS, GenomeLayout, Segment
 
-from .lookup import lookup
+from .lookup import lookup, number_params
 
 
 def keyword_params(func: Callable[..., Any]) -> set[str]:
@@ -50,7 +50,8 @@ def check_mutations(mutations: Sequence[Mapping[str, Any]]) -> list[dict[str, An
     out: list[dict[str, Any]] = []
     for i, spec in enumerate(mutations):
         if not isinstance(spec, Mapping) or "kind" not in spec:
-            raise ValueError(f"mutation #{i} must be a mapping with a 'kind', got {spec!r}")
+            raise ValueError(f"mutation #{i} must be a mapping with a 'kind', got {spec!r} "
+                             "(expected {kind: NAME, rate: P, …})")
         kind = spec["kind"]
         operator = lookup(MUTATIONS, kind, f"mutation #{i}: ")
         params = {k: v for k, v in spec.items() if k != "kind"}
@@ -59,12 +60,39 @@ def check_mutations(mutations: Sequence[Mapping[str, Any]]) -> list[dict[str, An
         if unknown:
             raise ValueError(
                 f"mutation #{i} ({kind}): unknown parameter(s) {sorted(unknown)}; "
-                f"accepted: {sorted(accepted)}"
+                f"expected: {sorted(accepted)}"
             )
         if "rate" not in params:
             raise ValueError(f"mutation #{i} ({kind}): missing 'rate'")
+        _probe(operator, params, f"mutation #{i} ({kind})", mutation=True)
         out.append({"kind": kind, **params})
     return out
+
+
+def _probe_layout() -> GenomeLayout:
+    return GenomeLayout((Segment("probe.bits", "binary", 2, 2), Segment("probe.reals", "real", 4)))
+
+
+def _probe(operator: Callable[..., Any], params: Mapping[str, Any], what: str,
+           mutation: bool) -> None:
+    """Run an operator once on a tiny population with these parameters.
+
+    Each operator checks its own parameters when it runs (a rate in [0, 1], a finite sigma);
+    running it here, at load time, makes every one of those checks happen before generation 1
+    instead of after the first generation has been evaluated — without a second copy of them.
+    Numbers are checked to be numbers first, so ``rate: lots`` says what it should be.
+    """
+    number_params(operator, params, what)
+    layout = _probe_layout()
+    genes = np.zeros((2, layout.size))
+    rng = np.random.default_rng(0)
+    try:
+        if mutation:
+            operator(genes, layout, rng, **params)
+        else:
+            operator(genes, genes, layout, rng, **params)
+    except (ValueError, TypeError, OverflowError) as exc:
+        raise ValueError(f"{what}: {exc}") from None
 
 
 def check_crossover(
@@ -73,12 +101,15 @@ def check_crossover(
     """Validate a crossover kind, its per-pair probability and its extra parameters."""
     operator = None if crossover is None else lookup(CROSSOVERS, crossover)
     if not 0.0 <= float(prob) <= 1.0:
-        raise ValueError(f"crossover_prob must be in [0, 1], got {prob}")
+        raise ValueError(f"crossover_prob must be in [0, 1], got {prob} (expected a probability)")
     extra = dict(params or {})
     if operator is not None:
         unknown = set(extra) - (keyword_params(operator) - {"prob"})
         if unknown:
-            raise ValueError(f"crossover {crossover!r}: unknown parameter(s) {sorted(unknown)}")
+            raise ValueError(f"crossover {crossover!r}: unknown parameter(s) {sorted(unknown)} "
+                             f"(expected: {sorted(keyword_params(operator) - {'prob'})})")
+        _probe(operator, {"prob": float(prob), **extra}, f"crossover {crossover!r}",
+               mutation=False)
     return float(prob), extra
 
 

@@ -66,3 +66,21 @@ class Source:
     def error(self, path: KeyPath, message: str) -> SpecError:
         """A :class:`SpecError` pointing at ``path`` in this file."""
         return SpecError(self.file, self.line(path), path, message)
+
+
+MAX_COUNT = 10**7
+"""The most of anything a spec counts (steps, generations, individuals, trials): beyond it a run
+would not finish on any machine, so a bigger count is a typo."""
+
+
+def check_counts(obj: object, names: tuple[str, ...], low: int = 1) -> None:
+    """Each named field (``None`` allowed) is an integer from ``low`` to :data:`MAX_COUNT`."""
+    for name in names:
+        value = getattr(obj, name)
+        if value is not None and not low <= value <= MAX_COUNT:
+            raise bad_value(name, value, f"an integer from {low} to {MAX_COUNT}")
+
+
+def bad_value(field_name: str, value: object, expected: str) -> SpecValueError:
+    """The usual value error: ``got -1 (expected >= 1)`` — what was there and what belongs."""
+    return SpecValueError(field_name, f"got {value} (expected {expected})")

@@ -27,7 +27,7 @@ from .layout import GenomeLayout
 def _check_rate(name: str, value: float) -> float:
     value = float(value)
     if not 0.0 <= value <= 1.0:
-        raise ValueError(f"{name} must be in [0, 1], got {value}")
+        raise ValueError(f"{name} must be in [0, 1], got {value} (expected a probability)")
     return value
 
 
@@ -119,7 +119,7 @@ def multipoint(
     old segments and a fixed experiment setting should not start failing.
     """
     if int(k) < 1:
-        raise ValueError(f"multipoint crossover needs k >= 1, got {k}")
+        raise ValueError(f"multipoint crossover needs k >= 1, got {k} (expected an integer >= 1)")
     a, b, cross = _pairs(parents_a, parents_b, layout, prob, rng)
     cols = _columns(layout, mask)
     m = cols.size

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from evosub.errors import SpecValueError
+from evosub.errors import SpecValueError, bad_value
 
 
 def _positive(name: str, value: float) -> None:
@@ -55,11 +55,11 @@ class IRSpec:
         if self.response is not None:
             self._check_response(self.response)
         if self.rays < 1:
-            raise SpecValueError("rays", f"must be >= 1, got {self.rays}")
+            raise bad_value("rays", self.rays, ">= 1")
         if self.height is not None and not self.height > 0:
-            raise SpecValueError("height", f"must be > 0, got {self.height}")
+            raise bad_value("height", self.height, "> 0")
         if not 0 <= self.aperture < 180:
-            raise SpecValueError("aperture", f"must be in [0, 180) degrees, got {self.aperture}")
+            raise bad_value("aperture", self.aperture, "in [0, 180) degrees")
 
     def _check_response(self, table: tuple[tuple[float, float], ...]) -> None:
         gaps = [d for d, _ in table]
@@ -114,7 +114,7 @@ class LightSpec:
 
     def __post_init__(self) -> None:
         if not 0 < self.aperture <= 360:
-            raise SpecValueError("aperture", f"must be in (0, 360] degrees, got {self.aperture}")
+            raise bad_value("aperture", self.aperture, "in (0, 360] degrees")
 
 
 @dataclass(frozen=True)
@@ -138,7 +138,7 @@ class BatterySpec:
         for name in ("life_idle", "life_active", "recharge"):
             _positive(name, getattr(self, name))
         if not 0 <= self.still < 1:
-            raise SpecValueError("still", f"must be in [0, 1), got {self.still}")
+            raise bad_value("still", self.still, "in [0, 1)")
         if self.life_active > self.life_idle:
             raise SpecValueError(
                 "life_active", "must not exceed life_idle (moving drains at least as fast)"
@@ -195,13 +195,13 @@ class CameraSpec:
 
     def __post_init__(self) -> None:
         if self.pixels < 1:
-            raise SpecValueError("pixels", f"must be >= 1, got {self.pixels}")
+            raise bad_value("pixels", self.pixels, ">= 1")
         if not 1 <= self.sectors <= self.pixels:
             raise SpecValueError(
                 "sectors", f"must be between 1 and the {self.pixels} pixels, got {self.sectors}"
             )
         if not 0 < self.fov < 180:
-            raise SpecValueError("fov", f"must be in (0, 180) degrees, got {self.fov}")
+            raise bad_value("fov", self.fov, "in (0, 180) degrees")
         _positive("range", self.range)
         _positive("bulb_radius", self.bulb_radius)
 

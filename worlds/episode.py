@@ -31,7 +31,7 @@ from typing import Any, Literal, Protocol
 
 import numpy as np
 
-from evosub.errors import SpecValueError
+from evosub.errors import SpecValueError, bad_value
 from evosub.worlds.protocol import Seed, World
 
 StepHook = Callable[[int, dict[str, np.ndarray], dict[str, np.ndarray]], None]
@@ -99,7 +99,7 @@ class RewardSchedule:
         if len(self.zones) < 2:
             raise SpecValueError("zones", "a reward schedule needs at least two zones")
         if self.switch_after is not None and self.switch_after < 1:
-            raise SpecValueError("switch_after", f"must be >= 1, got {self.switch_after}")
+            raise bad_value("switch_after", self.switch_after, ">= 1")
 
 
 @dataclass(frozen=True)
@@ -116,7 +116,7 @@ class PoisonSchedule:
 
     def __post_init__(self) -> None:
         if self.from_trial < 1:
-            raise SpecValueError("from_trial", f"must be >= 1, got {self.from_trial}")
+            raise bad_value("from_trial", self.from_trial, ">= 1")
 
 
 @dataclass(frozen=True)

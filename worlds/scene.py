@@ -13,7 +13,7 @@ from typing import Literal
 
 import numpy as np
 
-from evosub.errors import Source, SpecError, SpecValueError
+from evosub.errors import Source, SpecError, SpecValueError, bad_value, format_key
 from evosub.robots.model import CameraSpec, GripperSpec, RobotModel
 
 Vec2 = tuple[float, float]
@@ -52,9 +52,18 @@ class ArenaSpec:
     colour: RGB = (0.85, 0.85, 0.85)
 
     def __post_init__(self) -> None:
-        if self.size is not None and not (self.size[0] > 0 and self.size[1] > 0):
-            raise SpecValueError("size", f"must be two positive lengths, got {list(self.size)}")
+        if self.size is not None and not (0 < self.size[0] <= MAX_ARENA
+                                          and 0 < self.size[1] <= MAX_ARENA):
+            raise bad_value("size", list(self.size), f"two lengths in (0, {MAX_ARENA:g}] m")
         _positive(self, "wall_height", "wall_thickness")
+
+    def bounds(self) -> tuple[float, float, float, float] | None:
+        """``(xmin, ymin, xmax, ymax)`` of the walls, or ``None`` for an open floor."""
+        points = [p for seg in self.segments() for p in seg]
+        if not points:
+            return None
+        xs, ys = [p[0] for p in points], [p[1] for p in points]
+        return min(xs), min(ys), max(xs), max(ys)
 
     def segments(self) -> list[tuple[Vec2, Vec2]]:
         """Every wall as a pair of end points (the rectangle's four first)."""
@@ -85,7 +94,7 @@ class ObstacleSpec:
         if self.shape == "cylinder" and self.radius is None:
             raise SpecValueError("shape", "a cylinder needs 'radius'")
         if self.size is not None and not (self.size[0] > 0 and self.size[1] > 0):
-            raise SpecValueError("size", f"must be two positive lengths, got {list(self.size)}")
+            raise bad_value("size", list(self.size), "two positive lengths")
         _positive(self, "radius", "height")
 
     @property
@@ -109,6 +118,7 @@ class LightSource:
         _positive(self, "intensity", "falloff")
 
 
+MAX_ARENA = 1000.0  # metres: a larger arena is a typo (and its floor grid would not fit memory)
 MAX_OBJECT_DT = 0.01  # measured: 10 mm cylinders sink through the floor at 0.025 s steps
 
 ZoneKind = Literal["charger", "reward", "poison", "plain"]
@@ -140,10 +150,10 @@ class ZoneSpec:
         if self.shape == "rectangle" and self.size is None:
             raise SpecValueError("shape", "a rectangle zone needs 'size: [x, y]'")
         if self.size is not None and not (self.size[0] > 0 and self.size[1] > 0):
-            raise SpecValueError("size", f"must be two positive lengths, got {list(self.size)}")
+            raise bad_value("size", list(self.size), "two positive lengths")
         _positive(self, "radius")
         if self.floor is not None and not 0 <= self.floor <= 1:
-            raise SpecValueError("floor", f"must be in [0, 1], got {self.floor}")
+            raise bad_value("floor", self.floor, "in [0, 1]")
 
     @property
     def floor_reading(self) -> float:
@@ -164,7 +174,7 @@ class ObjectSpec:
     def __post_init__(self) -> None:
         _positive(self, "diameter", "height", "mass")
         if self.scatter < 0:
-            raise SpecValueError("scatter", f"must be >= 0, got {self.scatter}")
+            raise bad_value("scatter", self.scatter, ">= 0")
 
 
 @dataclass(frozen=True)
@@ -184,9 +194,9 @@ class StartNoise:
         for name in ("position", "x", "y"):
             value = getattr(self, name)
             if value is not None and value < 0:
-                raise SpecValueError(name, f"must be >= 0, got {value}")
+                raise bad_value(name, value, ">= 0")
         if not 0 <= self.heading <= 180:
-            raise SpecValueError("heading", f"must be in [0, 180] degrees, got {self.heading}")
+            raise bad_value("heading", self.heading, "in [0, 180] degrees")
 
     @property
     def spread(self) -> tuple[float, float]:
@@ -244,10 +254,11 @@ class SceneSpec:
                 f"control_dt ({self.control_dt}) must be a whole multiple of physics_dt "
                 f"({self.physics_dt})",
             )
-        if self.solver_iterations < 1:
-            raise SpecValueError("solver_iterations", "must be >= 1")
+        if not 1 <= self.solver_iterations <= 1000:
+            raise bad_value("solver_iterations", self.solver_iterations, "an integer from 1 to "
+                            "1000")
         if not 0 <= self.noise <= 1:
-            raise SpecValueError("noise", f"must be in [0, 1], got {self.noise}")
+            raise bad_value("noise", self.noise, "in [0, 1]")
         names = [z.name for z in self.zones]
         for i, name in enumerate(names):
             if name in names[:i]:
@@ -326,6 +337,40 @@ def check_scene(scene: SceneSpec, models: list[RobotModel], source: Source) -> N
     for i, light in enumerate(scene.lights):
         if light.position[2] <= 0:
             raise source.error(("lights", i, "position"), "a light must be above the floor (z > 0)")
+    _check_inside(scene, source)
+    _check_apart(scene, models, source)
+
+
+def _check_inside(scene: SceneSpec, source: Source) -> None:
+    """Everything placed in the scene lies within the walls' bounding box."""
+    bounds = scene.arena.bounds()
+    if bounds is None:
+        return
+    x0, y0, x1, y1 = bounds
+    placed = [(("robots", i, "pose"), r.pose[:2]) for i, r in enumerate(scene.robots)]
+    placed += [(("lights", i, "position"), light.position[:2])
+               for i, light in enumerate(scene.lights)]
+    placed += [(("objects", i, "position"), o.position) for i, o in enumerate(scene.objects)]
+    placed += [(("zones", i, "position"), z.position) for i, z in enumerate(scene.zones)]
+    placed += [(("obstacles", i, "position"), o.position) for i, o in enumerate(scene.obstacles)]
+    for key, (x, y) in placed:
+        if not (x0 <= x <= x1 and y0 <= y <= y1):
+            raise source.error(key, f"({x}, {y}) is outside the arena (expected x in [{x0}, "
+                                    f"{x1}] and y in [{y0}, {y1}])")
+
+
+def _check_apart(scene: SceneSpec, models: list[RobotModel], source: Source) -> None:
+    """No two robots or movable objects start overlapping (pybullet would push them apart at
+    the first step, the kinematic engine never: the engines would disagree)."""
+    discs = [(("robots", i, "pose"), r.pose[:2], m.radius)
+             for i, (r, m) in enumerate(zip(scene.robots, models))]
+    discs += [(("objects", i, "position"), o.position, o.diameter / 2)
+              for i, o in enumerate(scene.objects)]
+    for j, (key, (x, y), radius) in enumerate(discs):
+        for other, (ox, oy), other_radius in discs[:j]:
+            if np.hypot(x - ox, y - oy) < radius + other_radius:
+                raise source.error(key, f"overlaps {format_key(other)} at ({ox}, {oy}) (expected "
+                                        f"at least {radius + other_radius:.4g} m between centres)")
 
 
 __all__ = [

@@ -21,7 +21,7 @@ import numpy as np
 
 from evosub.arbitration import ChannelError, Controller
 from evosub.behaviours import Module, build_module, module_factory
-from evosub.errors import Source, SpecError, SpecValueError
+from evosub.errors import Source, SpecError, SpecValueError, check_counts
 
 LinkState = Literal["present", "absent", "evolvable"]
 
@@ -62,8 +62,7 @@ class ModuleSpec:
     pretrained: dict[str, Any] | None = None
 
     def __post_init__(self) -> None:
-        if self.time_slice is not None and self.time_slice < 1:
-            raise SpecValueError("time_slice", f"must be >= 1 control step, got {self.time_slice}")
+        check_counts(self, ("time_slice",))
 
     @property
     def label(self) -> str:
@@ -173,6 +172,30 @@ def _build_module(spec: ModuleSpec, actuators: Sequence[str]) -> Module:
     return build_module(spec.type, **kwargs)
 
 
+CONFIG_ERRORS = (TypeError, ValueError, KeyError, AttributeError, IndexError, OverflowError)
+"""What a module's or generator's constructor raises on a bad ``config`` value: the config is
+free-form data handed to Python classes, so each class checks its own parameters."""
+
+
+def _checked_module(
+    spec: ModuleSpec, actuators: Sequence[str], source: Source, where: tuple
+) -> Module:
+    """Build one module, and list its generator's genes, with any constructor's complaint about
+    its config reported at the module's line — never a traceback, and before any evaluation."""
+    try:
+        module = _build_module(spec, actuators)
+        module.generator.gene_spec()  # gene ranges from the config (a CTRNN's tau_range …)
+    except ChannelError as exc:
+        raise source.error(where, str(exc)) from None
+    except CONFIG_ERRORS as exc:
+        detail = f"unknown name {exc}" if isinstance(exc, KeyError) else str(exc)
+        kind = "bad value" if isinstance(exc, ValueError | OverflowError) else "bad module config"
+        raise source.error((*where, "config") if spec.config else where,
+                           f"{kind}: {detail} (expected the parameters module type "
+                           f"{spec.type!r} documents, in range)") from None
+    return module
+
+
 def build_controller(
     spec: ArchitectureSpec,
     sensors: Mapping[str, int],
@@ -189,12 +212,7 @@ def build_controller(
     modules = []
     for i, module_spec in enumerate(spec.modules):
         where = (*path, "modules", i)
-        try:
-            module = _build_module(module_spec, actuators)
-        except TypeError as exc:
-            raise source.error((*where, "config"), f"bad module config: {exc}") from None
-        except ValueError as exc:
-            raise source.error(where, str(exc)) from None
+        module = _checked_module(module_spec, actuators, source, where)
         _install_params(module, module_spec, source, where)
         if module_spec.pretrained is not None:
             try:

@@ -19,7 +19,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 from typing import Any, Literal
 
-from evosub.errors import SpecValueError
+from evosub.errors import SpecValueError, bad_value, check_counts
 from evosub.evolution import make_selection
 from evosub.evolution.variation import check_crossover, check_mutations
 from evosub.genomes import MAX_BITS
@@ -85,7 +85,7 @@ class GenomeSpec:
         if self.encoding == "real":
             object.__setattr__(self, "bits", 0)
         elif not 1 <= self.bits <= MAX_BITS:
-            raise SpecValueError("bits", f"must be in [1, {MAX_BITS}], got {self.bits}")
+            raise bad_value("bits", self.bits, f"an integer from 1 to {MAX_BITS}")
         for key in ("activation_range", "generator_range"):
             low, high = getattr(self, key)
             if not low < high:
@@ -124,12 +124,12 @@ class ESPSpec:
 
     def __post_init__(self) -> None:
         if self.population < 2:
-            raise SpecValueError("population", f"must be >= 2, got {self.population}")
+            raise bad_value("population", self.population, ">= 2")
         if self.trials < 1:
-            raise SpecValueError("trials", f"must be >= 1, got {self.trials}")
+            raise bad_value("trials", self.trials, ">= 1")
         for key in ("elitism", "outsiders"):
             if getattr(self, key) < 0:
-                raise SpecValueError(key, f"must be >= 0, got {getattr(self, key)}")
+                raise bad_value(key, getattr(self, key), ">= 0")
         if self.elitism + self.outsiders >= self.population:
             raise SpecValueError("outsiders", f"elitism + outsiders ({self.elitism} + "
                                  f"{self.outsiders}) must leave room for offspring in a "
@@ -140,7 +140,7 @@ class ESPSpec:
                                           f"{getattr(self, key)}")
         for key in ("mutation_scale", "outsider_scale", "init_scale"):
             if not getattr(self, key) > 0:
-                raise SpecValueError(key, f"must be > 0, got {getattr(self, key)}")
+                raise bad_value(key, getattr(self, key), "> 0")
 
 
 @dataclass(frozen=True)
@@ -170,7 +170,7 @@ class ValidationSpec:
     def __post_init__(self) -> None:
         for key in ("top", "episodes", "every"):
             if getattr(self, key) < 1:
-                raise SpecValueError(key, f"must be >= 1, got {getattr(self, key)}")
+                raise bad_value(key, getattr(self, key), ">= 1")
         if self.engine is not None and self.engine not in ENGINES:
             raise SpecValueError("engine", unknown_engine(self.engine))
 
@@ -215,15 +215,16 @@ class EvolutionSpec:
             raise SpecValueError("optimiser", "esp evolves real-valued weights: set "
                                  "evolution.genome.encoding: real (it is "
                                  f"{self.genome.encoding})")
-        for key in ("population", "trials", "batch"):
-            if getattr(self, key) < 1:
-                raise SpecValueError(key, f"must be >= 1, got {getattr(self, key)}")
+        check_counts(self, ("population", "trials", "batch"))
+        check_counts(self, ("generations",), low=0)
+        if self.seed < 0:
+            raise bad_value("seed", self.seed, "an integer >= 0: numpy seeds are non-negative")
         if self.generations < 0:
-            raise SpecValueError("generations", f"must be >= 0, got {self.generations}")
+            raise bad_value("generations", self.generations, ">= 0")
         if not 0 <= self.elitism <= self.population:
-            raise SpecValueError("elitism", f"must be in [0, population], got {self.elitism}")
+            raise bad_value("elitism", self.elitism, "in [0, population]")
         try:
-            make_selection(self.selection, self.selection_params)
+            make_selection(self.selection, self.selection_params, self.population)
         except ValueError as exc:
             key = "selection" if "unknown selection" in str(exc) else "selection_params"
             raise SpecValueError(key, str(exc)) from None
@@ -268,7 +269,7 @@ class StageSpec:
         if not self.modules:
             raise SpecValueError("modules", "a stage must add at least one module")
         if self.generations is not None and self.generations < 0:
-            raise SpecValueError("generations", f"must be >= 0, got {self.generations}")
+            raise bad_value("generations", self.generations, ">= 0")
         if "." in self.name or "/" in self.name or not self.name:
             raise SpecValueError("name", f"stage names are plain words, got {self.name!r}")
 

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from evosub.arbitration import Controller
-from evosub.errors import Source, SpecError, SpecValueError
+from evosub.errors import Source, SpecError, SpecValueError, bad_value, check_counts
 from evosub.spec.architecture import ArchitectureSpec, build_controller, check_architecture
 from evosub.spec.evolution import (
     EvolutionSpec,
@@ -72,13 +72,11 @@ class EpisodeSpec:
     def __post_init__(self) -> None:
         if self.engine not in ENGINES:
             raise SpecValueError("engine", unknown_engine(self.engine))
-        if self.steps < 1:
-            raise SpecValueError("steps", f"must be >= 1, got {self.steps}")
+        check_counts(self, ("steps", "epochs", "trials"))
         if self.control_dt is not None and not self.control_dt > 0:
-            raise SpecValueError("control_dt", f"must be > 0, got {self.control_dt}")
-        for key in ("epochs", "trials"):
-            if getattr(self, key) < 1:
-                raise SpecValueError(key, f"must be >= 1, got {getattr(self, key)}")
+            raise bad_value("control_dt", self.control_dt, "> 0")
+        if self.seed < 0:
+            raise bad_value("seed", self.seed, "an integer >= 0: numpy seeds are non-negative")
         if self.trial_steps is not None:
             if len(self.trial_steps) != self.trials:
                 raise SpecValueError("trial_steps", f"needs one length per trial ({self.trials}), "

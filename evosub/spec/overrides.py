@@ -23,7 +23,7 @@ from typing import Any, TypeVar, get_args, get_origin
 import yaml
 
 from evosub.errors import Source, SpecError, format_key
-from evosub.spec.reader import compose, from_node, read_text
+from evosub.spec.reader import Loader, compose, from_node, read_text
 
 T = TypeVar("T")
 _INDEX = re.compile(r"\[(\d+)\]")
@@ -49,7 +49,7 @@ def parse_assignment(text: str) -> tuple[tuple[str, ...], yaml.Node]:
         raise OverrideError(text, "expected key.path=value")
     parts = tuple(p for p in _INDEX.sub(r".\1", key.strip()).split(".") if p != "")
     try:
-        node = yaml.compose(value, Loader=yaml.SafeLoader) if value.strip() else None
+        node = yaml.compose(value, Loader=Loader) if value.strip() else None
     except yaml.YAMLError as exc:
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
         raise OverrideError(text, f"the value is not valid YAML ({problem})") from None

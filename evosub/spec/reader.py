@@ -16,6 +16,8 @@ with the offending field's name: the reader turns that into the field's line.
 from __future__ import annotations
 
 import dataclasses
+import math
+import re
 import types
 import typing
 from collections.abc import Mapping
@@ -28,6 +30,43 @@ from evosub.errors import KeyPath, Source, SpecError, SpecValueError
 
 T = TypeVar("T")
 
+MAX_MAGNITUDE = 1e12
+"""No quantity in a spec is larger (metres, seconds, weights, fitness targets): a bigger number
+is a typo, and squaring one must not overflow to infinity."""
+MAX_INT = 2**63 - 1
+"""Integers past 63 bits overflow numpy (``OverflowError`` deep inside a run); counts have
+tighter bounds of their own."""
+MAX_DEPTH = 64
+"""Spec files nest a few levels; 64 leaves room and keeps recursion far from Python's limit."""
+
+_FLOAT = "tag:yaml.org,2002:float"
+_PLAIN_TAGS = {f"tag:yaml.org,2002:{t}" for t in ("null", "bool", "int", "float", "str", "seq",
+                                                  "map")}
+_NUMBER_TAGS = {"tag:yaml.org,2002:int", _FLOAT}
+_FLOAT_TEXT = re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
+    |[-+]?[0-9][0-9_]*[eE][-+]?[0-9]+
+    |[-+]?\.[0-9_]+(?:[eE][-+]?[0-9]+)?
+    |[-+]?\.(?:inf|Inf|INF)
+    |\.(?:nan|NaN|NAN))$""", re.X)
+
+
+class Loader(yaml.SafeLoader):
+    """PyYAML's safe loader, reading floats the way people write them.
+
+    YAML 1.1's resolver takes ``1.0e+308`` for a number but ``1.0e308`` and ``1e5`` for
+    strings, so a user's ``mass: 1e-3`` was "not a number". Every spec text (files and
+    ``--set`` values) is composed with this loader.
+    """
+
+    yaml_implicit_resolvers = {
+        first: [(tag, rx) for tag, rx in resolvers if tag != _FLOAT]
+        for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()
+    }
+
+
+Loader.add_implicit_resolver(_FLOAT, _FLOAT_TEXT, list("-+0123456789."))
+
+
 def _constructor() -> yaml.constructor.SafeConstructor:
     return yaml.constructor.SafeConstructor()
 
@@ -35,13 +74,38 @@ def _constructor() -> yaml.constructor.SafeConstructor:
 def compose(text: str, file: str) -> yaml.Node | None:
     """Parse YAML text into a node tree; syntax errors become :class:`SpecError`."""
     try:
-        return yaml.compose(text, Loader=yaml.SafeLoader)
+        node = yaml.compose(text, Loader=Loader)
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line = mark.line + 1 if mark is not None else 1
         raise SpecError(file, line, "", f"invalid YAML: {exc.problem}") from None
     except yaml.YAMLError as exc:  # pragma: no cover - PyYAML always marks its errors
         raise SpecError(file, 1, "", f"invalid YAML: {exc}") from None
+    except RecursionError:
+        raise SpecError(file, 1, "", f"nested too deeply (expected at most {MAX_DEPTH} "
+                        "levels)") from None
+    if node is not None:
+        _check_depth(node, file)
+    return node
+
+
+def _check_depth(root: yaml.Node, file: str) -> None:
+    """Refuse absurd nesting before any recursive walk of the tree can overflow the stack."""
+    level = [root]
+    for _ in range(MAX_DEPTH + 1):
+        level = [c for n in level for c in _children(n)]
+        if not level:
+            return
+    raise SpecError(file, level[0].start_mark.line + 1, "",
+                    f"nested too deeply (expected at most {MAX_DEPTH} levels)")
+
+
+def _children(node: yaml.Node) -> list[yaml.Node]:
+    if isinstance(node, yaml.SequenceNode):
+        return list(node.value)
+    if isinstance(node, yaml.MappingNode):
+        return [n for pair in node.value for n in pair]
+    return []
 
 
 def read_text(path: str | Path) -> str:
@@ -131,9 +195,12 @@ class _Reader:
 
     def read(self, tp: Any, node: yaml.Node, path: KeyPath) -> Any:
         self.lines.setdefault(path, node.start_mark.line + 1)
+        if not isinstance(node, yaml.ScalarNode) and node.tag not in _PLAIN_TAGS:
+            raise self.fail(node, path, f"YAML tags such as {node.tag!r} are not allowed "
+                                        f"(expected {_describe(tp)})")
         origin = get_origin(tp)
         if tp is Any:
-            return _constructor().construct_object(node, deep=True)
+            return self._plain(node, path)
         if origin in (typing.Union, types.UnionType):
             return self._union(tp, node, path)
         if dataclasses.is_dataclass(tp):
@@ -154,9 +221,50 @@ class _Reader:
     def _scalar(self, node: yaml.Node, path: KeyPath, tp: Any) -> Any:
         if not isinstance(node, yaml.ScalarNode):
             raise self.fail(node, path, f"expected {_describe(tp)}, got a {_kind(node)}")
-        return _constructor().construct_object(node)
+        return self._value(node, path, _describe(tp))
+
+    def _value(self, node: yaml.ScalarNode, path: KeyPath, expected: str) -> Any:
+        """A plain scalar: no tags but YAML's own, numbers finite and within bounds."""
+        if node.tag not in _PLAIN_TAGS:
+            raise self.fail(node, path, f"YAML tags such as {node.tag!r} are not allowed "
+                                        f"(expected {expected})")
+        try:
+            value = _constructor().construct_object(node)
+        except (ValueError, yaml.YAMLError):
+            raise self.fail(node, path, f"{node.value!r} is not a {node.tag.rsplit(':', 1)[-1]} "
+                                        f"(expected {expected})") from None
+        if isinstance(value, float) and not (math.isfinite(value)
+                                             and abs(value) <= MAX_MAGNITUDE):
+            raise self.fail(node, path, f"expected a finite number of magnitude at most "
+                                        f"{MAX_MAGNITUDE:g}, got {node.value}")
+        if isinstance(value, int) and not isinstance(value, bool) and abs(value) > MAX_INT:
+            raise self.fail(node, path, f"expected an integer of at most 63 bits (|n| <= "
+                                        f"{MAX_INT}), got {node.value}")
+        return value
+
+    def _plain(self, node: yaml.Node, path: KeyPath) -> Any:
+        """Free-form data (a module's ``config``, a task's ``params``), checked like the rest:
+        no tags, finite bounded numbers, plain keys; its consumer checks names and ranges."""
+        self.lines.setdefault(path, node.start_mark.line + 1)
+        if not isinstance(node, yaml.ScalarNode) and node.tag not in _PLAIN_TAGS:
+            raise self.fail(node, path, f"YAML tags such as {node.tag!r} are not allowed "
+                                        "(expected a plain list or mapping)")
+        if isinstance(node, yaml.SequenceNode):
+            return [self._plain(n, (*path, i)) for i, n in enumerate(node.value)]
+        if isinstance(node, yaml.MappingNode):
+            out: dict[str, Any] = {}
+            for key_node, value_node in self._pairs(node, path, dict):
+                key = key_node.value
+                self.lines[(*path, key)] = key_node.start_mark.line + 1
+                out[key] = self._plain(value_node, (*path, key))
+            return out
+        assert isinstance(node, yaml.ScalarNode)
+        return self._value(node, path, "a plain number, string, list or mapping")
 
     def _primitive(self, tp: type, node: yaml.Node, path: KeyPath) -> Any:
+        if (tp is str and isinstance(node, yaml.ScalarNode) and node.tag in _NUMBER_TAGS
+                and node.tag == Loader.resolve(Loader, yaml.ScalarNode, node.value, (True, False))):
+            return node.value  # a name that looks like a number (no tag): keep it as written
         value = self._scalar(node, path, tp)
         if tp is float and isinstance(value, int) and not isinstance(value, bool):
             return float(value)
@@ -247,7 +355,7 @@ class _Reader:
             ):
                 key = next((k for k, v in aliases.items() if v == name), name)
                 raise self.fail(
-                    node, (*path, key), f"missing required key ({_describe(hints[name])})"
+                    node, (*path, key), f"missing required key (expected {_describe(hints[name])})"
                 )
         try:
             return cls(**kwargs)

@@ -104,7 +104,10 @@ def test_bad_input_is_one_line_and_exit_status_two(run, tmp_path, capsys):
     # as a user meets it, in a real process (each start loads pybullet: two, side by side) …
     cases = {
         "missing": ([str(tmp_path / "nothing")], f"{tmp_path / 'nothing'}: no such folder"),
-        "zero": ([str(run), "--episodes", "0"], "--episodes: must be >= 1, got 0"),
+        "zero": ([str(run), "--episodes", "0"],
+                 "evosub assess: argument --episodes: expected an integer from 1 to"),
+        "seed": ([str(run), "--first-seed", "-1"],
+                 "evosub assess: argument --first-seed: expected an integer from 0 to"),
     }
     procs = {k: subprocess.Popen([*EVOSUB, "assess", *args], stdout=subprocess.PIPE,
                                  stderr=subprocess.PIPE, text=True)
@@ -122,7 +125,6 @@ def test_bad_input_is_one_line_and_exit_status_two(run, tmp_path, capsys):
         ([str(empty)], f"{empty}: no spec.yaml: not an evosub run folder"),
         ([str(run), "--engine", "kinematc"], "--engine: unknown engine 'kinematc' (did you "
                                              "mean 'kinematic'?"),
-        ([str(run), "--first-seed", "-1"], "--first-seed: must be >= 0, got -1"),
     ):
         assert main(["assess", *args]) == 2
         captured = capsys.readouterr()

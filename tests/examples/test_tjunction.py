@@ -46,7 +46,8 @@ def test_sweep_changes_only_the_initial_state_and_is_deterministic(tmp_path, cap
     monkeypatch.setattr(CTRNNGenerator, "on_reset", spy)
     run = tmp_path / "tmaze"
     code = main(["evolve", "ctrnn_tmaze", "--out", str(run), "--generations", "1",
-                 "--population", "6", "--set", "episode.trial_steps=[30, 20, 20, 20, 20]"])
+                 "--population", "6", "--set", "episode.trial_steps=[30, 20, 20, 20, 20]",
+                 "--set", "evolution.selection_params={k: 2, copies: 3}"])
     assert code == 0
     champion = load_champion(run)
     values = [-2.5, 0.0, 2.5, -2.5]
