@@ -21,6 +21,7 @@ import numpy as np
 from evosub import __version__
 from evosub.commands.arguments import Parser, add_commands
 from evosub.errors import SpecError
+from evosub.registry import allow_packages
 
 EXIT_BAD_INPUT = 2
 
@@ -189,6 +190,8 @@ def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     func: Callable[[argparse.Namespace], int] = args.func
     _log_to_stderr(logging.INFO if args.verbose else logging.WARNING)
+    if getattr(args, "allow_module", None):
+        allow_packages(args.allow_module)
     try:
         return func(args)
     except SpecError as exc:

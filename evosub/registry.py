@@ -11,11 +11,29 @@ from __future__ import annotations
 
 import difflib
 import importlib
+import os
 from collections.abc import Iterator, Mapping
 from types import MappingProxyType
 from typing import Any, Generic, TypeVar
 
 T = TypeVar("T")
+
+ALLOW_ENV = "EVOSUB_ALLOW_MODULES"
+"""Comma-separated top-level packages whose classes files may name (``--allow-module`` adds to
+it; worker processes inherit it)."""
+TRUSTED = ("evosub",)
+
+
+def allowed_packages() -> set[str]:
+    """The packages a ``"package.module:Name"`` in a file may come from: evosub's own, and the
+    ones the user allowed (read when asked, so a flag set at start-up holds in every worker)."""
+    return {*TRUSTED, *(p.strip() for p in os.environ.get(ALLOW_ENV, "").split(",") if p.strip())}
+
+
+def allow_packages(packages: list[str]) -> None:
+    """Allow user classes from ``packages`` for this process and the workers it starts."""
+    current = sorted(allowed_packages() - set(TRUSTED))
+    os.environ[ALLOW_ENV] = ",".join(dict.fromkeys([*current, *packages]))
 
 
 def unknown_name_hint(name: str, known: list[str]) -> str:
@@ -86,6 +104,12 @@ class Registry(Mapping[str, T], Generic[T]):
         module_name, colon, qualname = name.partition(":")
         if not colon or not module_name or not qualname:
             raise UnknownNameError(self.kind, name, sorted(self._entries))
+        package = module_name.split(".")[0]
+        if package not in allowed_packages():  # checked before import: importing runs code
+            raise ImportError(
+                f"{self.kind} {name!r}: package {package!r} is not allowed to load code from a "
+                f"file (expected a stock name, or allow it with --allow-module {package} or "
+                f"{ALLOW_ENV}={package})")
         obj: Any = importlib.import_module(module_name)
         for part in qualname.split("."):
             try:

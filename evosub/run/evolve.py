@@ -182,14 +182,26 @@ class Run:
                 )
         finally:
             evaluator.close()
-        if self.metrics:
-            self.plot()
+        self._finish()
         best = self.champion()
         reached = [r["target_reached_at"] for r in self.metrics if "target_reached_at" in r]
         return RunSummary(self.folder.path, self.metrics,
                           float("nan") if best is None else best[1],
                           self.spec.stages[self.stage].name, self.elapsed,
                           reached[0] if reached else None)
+
+    def _finish(self) -> None:
+        """The end of a run is a transaction: metrics, champion and plot are written again from
+        the last checkpoint's state (a run killed between its last checkpoint and these writes
+        is repaired by ``resume``), then the ``finished`` marker, last."""
+        self.folder.write_metrics(self.metrics)
+        if self.optimiser is not None:
+            setup = stage_setup(self.experiment, self.stage, gmap=self.maps[self.stage])
+            self._champion(setup.controller())
+        if self.metrics:
+            self.plot()
+        self.folder.remove_partial_writes()
+        self.folder.mark_finished(len(self.metrics))
 
     def _validates(self, generation: int, budget: int) -> bool:
         """Whether this generation's best is re-checked: every n-th, and a stage's last."""
@@ -276,15 +288,20 @@ def evolve(experiment: Experiment, out: str | Path, workers: int = 1,
     """Evolve ``experiment`` into the run folder ``out`` (which must not hold a run yet)."""
     check_runnable(experiment)  # before anything is written
     folder = RunFolder(out)
+    if folder.path.exists() and not folder.path.is_dir():
+        raise RunError(folder.path, "is a file (expected a folder for the run, or a new name)")
     if folder.exists() and not force:
         raise RunError(folder.path, "already holds a run: resume it with `evosub resume "
                                     f"{folder.path}`, or choose another --out (or --force)")
-    if force and folder.exists():
-        _clear(folder)
-    folder.path.mkdir(parents=True, exist_ok=True)
-    folder.write_spec(dump(portable(experiment)))
-    with _log_to(folder):
-        return Run(experiment, folder, workers, progress).run()
+    with folder.lock():  # refuses while another process runs here, --force or not
+        if folder.exists() and not force:  # another run started since the check above
+            raise RunError(folder.path, "already holds a run (started just now by another "
+                                        "process); choose another --out")
+        if force:
+            folder.clear()
+        folder.write_spec(dump(portable(experiment)))
+        with _log_to(folder):
+            return Run(experiment, folder, workers, progress).run()
 
 
 def resume(out: str | Path, workers: int = 1, generations: int | None = None,
@@ -296,6 +313,16 @@ def resume(out: str | Path, workers: int = 1, generations: int | None = None,
     """
     folder = RunFolder(out)
     experiment = load_run_experiment(folder)
+    with folder.lock():
+        return _resume(folder, experiment, workers, generations, progress)
+
+
+def _resume(folder: RunFolder, experiment: Experiment, workers: int, generations: int | None,
+            progress: Progress | None) -> RunSummary:
+    if folder.finished and generations is None:
+        raise RunError(folder.path, "already finished: nothing to resume (give a larger "
+                                    "--generations to continue it)")
+    folder.unmark_finished()
     ckpt_stage = int(folder.load_checkpoint().meta.get("stage", 0))
     if generations is not None:
         spec = experiment.spec
@@ -308,15 +335,6 @@ def resume(out: str | Path, workers: int = 1, generations: int | None = None,
         run = Run(experiment, folder, workers, progress)
         run.restore()
         return run.run()
-
-
-def _clear(folder: RunFolder) -> None:
-    for name in ("spec.yaml", "metrics.csv", "champion.json", "champion.genome.json",
-                 "fitness.png", "evolve.log"):
-        (folder.path / name).unlink(missing_ok=True)
-    if folder.checkpoints.is_dir():
-        for p in folder.checkpoints.iterdir():
-            p.unlink()
 
 
 class _log_to:  # noqa: N801 - used as a context manager, reads like a function

@@ -8,6 +8,8 @@
     DIR/champion.json             the best genome so far, its fitness, and its controller
     DIR/champion.genome.json      the same genome as a genome file (load_genome)
     DIR/fitness.png, DIR/evolve.log
+    DIR/finished.json             written last, when the run's final files are all written
+    DIR/.lock                     held (flock) by the process running in the folder
 
 Every file is written atomically. A checkpoint is a JSON file (the GA's state, the metrics so
 far, checksums) and an NPZ file (the population, the champion; ``allow_pickle=False``). The JSON
@@ -17,15 +19,19 @@ carries the SHA-256 of its own body and of the NPZ, and is written last: a check
 
 from __future__ import annotations
 
+import contextlib
 import csv
+import fcntl
 import hashlib
 import io
 import json
 import logging
 import math
+import os
 import re
+import shutil
 import zipfile
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -48,6 +54,8 @@ METRICS_COLUMNS = (
 )
 OPTIONAL_COLUMNS = ("validation", "transfer_gap")
 """Written when the rows have them (``evolution.validation``)."""
+FINISHED = "finished.json"
+FINISHED_KIND = "evosub.finished"
 _CKPT = re.compile(r"^ckpt-(\d{6,})\.json$")
 
 
@@ -119,6 +127,52 @@ class RunFolder:
     def write_spec(self, text: str) -> Path:
         return write_text(self.spec_path, text)
 
+    # ---------------------------------------------------------------- lock and end
+    @contextlib.contextmanager
+    def lock(self) -> Iterator[None]:
+        """Hold the folder for one run: a second ``evolve``, ``--force`` or ``resume`` into it
+        is refused while this process lives (``flock``: the kernel drops it when the process
+        dies, even by ``kill -9``, so a stale lock never blocks a resume)."""
+        try:
+            self.path.mkdir(parents=True, exist_ok=True)
+            fd = os.open(self.path / ".lock", os.O_RDWR | os.O_CREAT, 0o644)
+        except OSError as exc:
+            raise RunError(self.path, f"cannot use this folder for a run ({exc.strerror}; "
+                                      "expected a writable folder)") from None
+        try:
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:
+                raise RunError(self.path, "a run is in progress in this folder (its lock is "
+                                          "held by a live process); wait for it, or choose "
+                                          "another --out") from None
+            yield
+        finally:
+            os.close(fd)
+
+    def clear(self) -> None:
+        """Empty the folder for ``--force`` (replays, plots and checkpoints alike): nothing of
+        the old run may mix with the new one. Keeps the lock the caller holds."""
+        for entry in self.path.iterdir():
+            if entry.name == ".lock":
+                continue
+            if entry.is_dir() and not entry.is_symlink():
+                shutil.rmtree(entry)
+            else:
+                entry.unlink()
+
+    @property
+    def finished(self) -> bool:
+        """Whether the run ended and every final file was written (the marker comes last)."""
+        return (self.path / FINISHED).exists()
+
+    def mark_finished(self, generations: int) -> None:
+        write_text(self.path / FINISHED, json.dumps({"kind": FINISHED_KIND,
+                                                     "generations": generations}))
+
+    def unmark_finished(self) -> None:
+        (self.path / FINISHED).unlink(missing_ok=True)
+
     def write_metrics(self, rows: Sequence[Mapping[str, Any]]) -> Path:
         """Rewrite ``metrics.csv`` from the rows (the checkpoint holds them all)."""
         columns = METRICS_COLUMNS + tuple(
@@ -174,9 +228,10 @@ class RunFolder:
 
     def remove_partial_writes(self) -> None:
         """Delete temporary files a killed process left behind (never a finished file)."""
-        if self.checkpoints.is_dir():
-            for p in self.checkpoints.glob(".ckpt-*.tmp"):
-                p.unlink(missing_ok=True)
+        for folder in (self.path, self.checkpoints):
+            if folder.is_dir():
+                for p in folder.glob(".*.tmp"):
+                    p.unlink(missing_ok=True)
 
     def _indices(self) -> list[int]:
         if not self.checkpoints.is_dir():
@@ -242,6 +297,7 @@ class RunFolder:
     # ---------------------------------------------------------------- champion
     def write_champion(self, record: Mapping[str, Any]) -> Path:
         body = {"kind": CHAMPION_KIND, "schema_version": CHAMPION_SCHEMA, **record}
+        body["sha256"] = _digest(_canonical(body))
         return write_text(self.path / "champion.json", json.dumps(body, indent=1))
 
     def read_champion(self) -> dict[str, Any]:
@@ -257,6 +313,11 @@ class RunFolder:
             raise RunError(path, "not an evosub champion file")
         if data.get("schema_version") != CHAMPION_SCHEMA:
             raise RunError(path, f"unknown champion schema_version {data.get('schema_version')!r}")
+        if "sha256" in data:  # champions written before the checksum have none
+            body = {k: v for k, v in data.items() if k != "sha256"}
+            if _digest(_canonical(body)) != data["sha256"]:
+                raise RunError(path, "checksum mismatch: the file was changed after the run "
+                                     "wrote it (expected the champion evosub evolve wrote)")
         return data
 
 

@@ -172,7 +172,8 @@ def _build_module(spec: ModuleSpec, actuators: Sequence[str]) -> Module:
     return build_module(spec.type, **kwargs)
 
 
-CONFIG_ERRORS = (TypeError, ValueError, KeyError, AttributeError, IndexError, OverflowError)
+CONFIG_ERRORS = (TypeError, ValueError, KeyError, AttributeError, IndexError, OverflowError,
+                 ImportError)
 """What a module's or generator's constructor raises on a bad ``config`` value: the config is
 free-form data handed to Python classes, so each class checks its own parameters."""
 
