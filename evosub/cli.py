@@ -143,6 +143,21 @@ def _export(args: argparse.Namespace) -> int:
     return 0
 
 
+def _study(args: argparse.Namespace) -> int:
+    from evosub.commands.prepare import prepare_experiment
+    from evosub.commands.study import run_study
+    from evosub.spec.study import load_study
+
+    study = load_study(args.file)
+    out = args.out or f"runs/{study.spec.name}"
+    say = (lambda _: None) if args.quiet else (lambda m: print(m, file=sys.stderr, flush=True))
+    written = run_study(study, out, prepare_experiment, workers=args.workers,
+                        report_only=args.report, say=say)
+    for f in written:
+        print(f"  wrote {f}")
+    return 0
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="evosub",
@@ -161,6 +176,13 @@ def _parser() -> argparse.ArgumentParser:
     from evosub.commands.assess import add_command as add_assess
 
     add_assess(sub)
+    p = sub.add_parser("study", help="train in each world and in all of them; test everywhere")
+    p.add_argument("file", help="a study file (experiments/coverage_study.yaml)")
+    p.add_argument("--out", help="the study's folder (default runs/<study name>)")
+    p.add_argument("--workers", type=int, default=1, help="worker processes per run")
+    p.add_argument("--report", action="store_true",
+                   help="only test the champions so far and write the table and figures")
+    p.set_defaults(func=_study)
 
     p = sub.add_parser("validate", help="check an experiment, scene or robot model file")
     p.add_argument("file", help="a YAML file, or a stock experiment, scene or robot name")

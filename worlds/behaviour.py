@@ -32,7 +32,7 @@ import numpy as np
 from evosub.worlds.episode import StepHook, TrialHook
 from evosub.worlds.protocol import World
 from evosub.worlds.scene import SceneSpec, overlaps_fixed
-from evosub.worlds.tasks import ObjectLedger, arena_bounds
+from evosub.worlds.tasks import CoverageGrid, ObjectLedger, arena_bounds
 
 CELL = 0.1
 """Side of a coverage cell (m): about three Khepera diameters, so a cell is "been there", not
@@ -162,15 +162,12 @@ class BehaviourMeter:
         self.episode_steps = steps
         x0, y0, x1, y1 = arena_bounds(scene.arena.segments())
         bounded = all(math.isfinite(v) for v in (x0, y0, x1, y1))
-        self._origin = np.array([x0, y0]) if bounded else np.zeros(2)
-        self._nx = math.ceil(round((x1 - x0) / CELL, 9)) if bounded else 0
-        self._ny = math.ceil(round((y1 - y0) / CELL, 9)) if bounded else 0
+        self._grid = CoverageGrid((x0, y0, x1, y1), CELL, batch)
         self._centre = np.array([(x0 + x1) / 2, (y0 + y1) / 2]) if bounded else np.zeros(2)
         self.has_charger = any(z.kind == "charger" for z in scene.zones)
         self.looping = _loops(scene, self._centre)
         self.has_objects = bool(scene.objects)
         self._ledger = ObjectLedger(batch, (x0, y0, x1, y1))
-        self._visited = np.zeros((batch, self._nx * self._ny), dtype=bool)
         self._visits = np.zeros(batch, dtype=np.int64)
         self._full = np.zeros(batch, dtype=np.int64)
         self._on_steps = np.zeros(batch, dtype=np.int64)
@@ -188,12 +185,6 @@ class BehaviourMeter:
             raise ValueError(f"poses must be ({self.batch}, robots, 3), got {np.shape(poses)}")
         return xy
 
-    def _visit(self, xy: np.ndarray, active: np.ndarray) -> None:
-        cell = np.floor((xy - self._origin) / CELL).astype(np.int64)
-        ix, iy = cell[:, 0], cell[:, 1]
-        rows = np.flatnonzero(active & (ix >= 0) & (ix < self._nx) & (iy >= 0) & (iy < self._ny))
-        self._visited[rows, iy[rows] * self._nx + ix[rows]] = True
-
     def _bearing(self, xy: np.ndarray) -> np.ndarray:
         d = xy - self._centre
         return np.arctan2(d[:, 1], d[:, 0])
@@ -206,7 +197,7 @@ class BehaviourMeter:
         """
         xy = self._xy(poses)
         everyone = np.ones(self.batch, dtype=bool)
-        self._visit(xy, everyone)
+        self._grid.visit(xy, everyone)
         self._angle = self._bearing(xy)
         self._on = np.zeros(self.batch, dtype=bool)
         self._credited = np.zeros(self.batch, dtype=bool)
@@ -225,7 +216,7 @@ class BehaviourMeter:
         a = np.ones(self.batch, dtype=bool) if active is None else np.asarray(active, bool)
         xy = self._xy(poses)
         self._steps += 1
-        self._visit(xy, a)
+        self._grid.visit(xy, a)
 
         angle = self._bearing(xy)
         turn = (angle - self._angle + np.pi) % (2 * np.pi) - np.pi
@@ -260,8 +251,8 @@ class BehaviourMeter:
         return Behaviour(
             steps=self.episode_steps if self.episode_steps is not None else self._steps,
             control_dt=self.control_dt,
-            cells=self._visited.sum(axis=1).astype(np.int64),
-            cells_total=self._nx * self._ny,
+            cells=self._grid.counts(),
+            cells_total=self._grid.total,
             charger_visits=self._visits.copy(),
             full_recharges=self._full.copy(),
             charger_steps=self._on_steps.copy(),

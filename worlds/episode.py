@@ -181,10 +181,13 @@ class EpisodeTask(Protocol):
     """What :func:`play` drives (:class:`evosub.worlds.tasks.Task` and its kin)."""
 
     needs_objects: bool
+    needs_poses: bool
 
     def start_trial(self, trial: int, side: np.ndarray) -> None: ...
 
     def step(self, obs: dict, commands: dict, events: dict, objects: np.ndarray | None) -> None: ...
+
+    def see_poses(self, poses: np.ndarray) -> None: ...
 
     def end_trial(self, trial: int) -> None: ...
 
@@ -244,8 +247,11 @@ def play(
         if plan.reward is not None or plan.poison is not None:
             plan.apply_zones(world, side, trial)
             obs = world.observations()  # the floor as the switched zones make it
+        poses = task is not None and getattr(task, "needs_poses", False)
         if task is not None:
             task.start_trial(trial, side)
+            if poses:
+                task.see_poses(world.poses()[:, 0])
         if on_trial is not None:
             on_trial(trial, side)
         for _ in range(length):
@@ -258,6 +264,8 @@ def play(
             if task is not None:
                 events = {k: v[:, 0] for k, v in world.events().items()}
                 objects = world.object_positions() if task.needs_objects else None
+                if poses:
+                    task.see_poses(world.poses()[:, 0])
                 task.step(robot_view(obs), commands, events, objects)
             if on_step is not None:
                 on_step(t, obs, commands)

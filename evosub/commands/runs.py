@@ -15,70 +15,20 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
+from evosub.commands.prepare import prepare_experiment
 from evosub.commands.replay import REPLAY_ENGINE, replay
 from evosub.errors import SpecError
 from evosub.plots.fitness import fitness_png
 from evosub.plots.graph import graph_png
-from evosub.registry import unknown_name_hint
 from evosub.run.champion import load_champion
-from evosub.run.checks import check_runnable
 from evosub.run.evaluate import ChunkEvaluator
 from evosub.run.evolve import evolve, resume
 from evosub.run.folder import RunFolder
-from evosub.spec.experiment import (
-    Experiment,
-    ExperimentSpec,
-    check_experiment,
-    experiment_path,
-)
-from evosub.spec.overrides import load_with_overrides
 from evosub.worlds.engines import ENGINES, unknown_engine
 from evosub.worlds.scene import SceneSpec
 
 logger = logging.getLogger("evosub")
 EXIT_INTERRUPTED = 130
-
-
-def prepare_experiment(
-    file: str,
-    sets: list[str] | None = None,
-    seed: int | None = None,
-    generations: int | None = None,
-    population: int | None = None,
-    stage: str | None = None,
-) -> Experiment:
-    """Load an experiment with the command line's overrides applied and stages cut at ``stage``.
-
-    The file is read once, with the ``--set`` assignments (and ``--seed``, ``--population``,
-    ``--generations`` as assignments of their own) applied to its YAML tree; ``--generations``
-    also sets every stage's budget; ``--stage NAME`` runs the stages up to and including NAME.
-    Every check a run needs is made here, before anything is evaluated.
-    """
-    path = experiment_path(file)
-    assignments = list(sets or [])
-    if seed is not None:
-        assignments.append(f"evolution.seed={seed}")
-    if population is not None:
-        assignments.append(f"evolution.population={population}")
-    if generations is not None:
-        assignments.append(f"evolution.generations={generations}")
-    spec, source = load_with_overrides(ExperimentSpec, path, assignments)
-    if generations is not None and spec.stages:
-        spec = replace(spec, stages=tuple(replace(s, generations=generations) for s in spec.stages))
-    experiment = check_experiment(spec, source, path)
-    check_runnable(experiment)
-    if stage is None:
-        return experiment
-    names = [s.name for s in experiment.spec.stages]
-    if stage not in names:
-        raise SpecError("--stage", 0, "", f"{stage!r} is not a stage of {path.name} "
-                        f"({unknown_name_hint(stage, names)})")
-    last = names.index(stage) + 1
-    return replace(
-        experiment,
-        spec=replace(experiment.spec, stages=experiment.spec.stages[:last]),
-        stage_worlds=experiment.stage_worlds[:last],
-    )
 
 
 def _progress(row: dict[str, Any]) -> None:

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import yaml
 
+from evosub.commands.prepare import prepare_experiment
 from evosub.errors import SpecError
 from evosub.robots.model import RobotModel
 from evosub.run.checks import check_runnable
@@ -20,6 +21,7 @@ from evosub.spec.experiment import ExperimentSpec, check_experiment
 from evosub.spec.reader import compose, load, read_text
 from evosub.spec.scenes import load_scene
 from evosub.spec.stock import PACKAGES, is_file_reference, stock_names, stock_path
+from evosub.spec.study import load_study, study_runs, study_scenes
 
 
 def _check_scene(path: Path) -> None:
@@ -33,6 +35,14 @@ def _check_experiment(path: Path) -> None:
     experiment.make_controller()  # channel checks need the body's sensors
 
 
+def _check_study(path: Path) -> None:
+    study = load_study(path)
+    experiment = str(study.experiment_path())
+    study_scenes(study, prepare_experiment(experiment, list(study.spec.sets)))
+    for run in study_runs(study, Path("runs")):
+        prepare_experiment(experiment, list(run.sets))
+
+
 def _check_robot(path: Path) -> None:
     load(RobotModel, path)
 
@@ -42,6 +52,7 @@ KINDS: dict[str, tuple[str, Callable[[Path], None]]] = {
     "arena": ("world", _check_scene),
     "architecture": ("experiment", _check_experiment),
     "max_speed": ("robot model", _check_robot),
+    "experiment": ("study", _check_study),
 }
 
 

@@ -71,6 +71,7 @@ def load_champion(folder_path: str | Path) -> RunChampion:
     folder = RunFolder(folder_path)
     experiment = load_run_experiment(folder)
     index, gmap, genes, record = champion_genes(folder, experiment.spec)
-    setup = stage_setup(experiment, index, gmap=gmap, trials=1, batch=1)
+    # a replay or an assessment plays in the stage's world, not in the training worlds
+    setup = replace(stage_setup(experiment, index, gmap=gmap, trials=1, batch=1), worlds=())
     stage_experiment = replace(experiment, world=experiment.stage_worlds[index])
     return RunChampion(stage_experiment, index, gmap, genes, record, setup)

@@ -40,44 +40,62 @@ logger = logging.getLogger(__name__)
 
 @dataclass(frozen=True, eq=False)
 class Chunk:
-    """Some individuals of one generation: indices into the population and their genes."""
+    """Some individuals of one generation: indices into the population and their genes.
+
+    ``worlds`` are the indices of the training worlds to play in (default: those of the
+    generation, :meth:`~evosub.run.setup.EvalSetup.generation_worlds`).
+    """
 
     generation: int
     individuals: np.ndarray  # (n,) int
     genes: np.ndarray  # (n, L)
+    worlds: tuple[int, ...] | None = None
 
 
 @dataclass(frozen=True, eq=False)
 class ChunkResult:
-    """Raw fitness ``(n, rows)`` of a chunk and the errors met while computing it."""
+    """Raw fitness ``(n, worlds × rows)`` of a chunk (world-major: the first ``rows`` columns
+    are the first world's) and the errors met while computing it."""
 
     fitness: np.ndarray
     errors: tuple[str, ...] = field(default=())
 
 
 class ChunkEvaluator:
-    """Evaluates chunks of one stage; owns its world and controller (one per process)."""
+    """Evaluates chunks of one stage; owns its world and controller (one per process).
+
+    With several training worlds it holds one at a time — a kinematic batch steps one scene,
+    and a pybullet batch of each of eight scenes would cost gigabytes — and plays a chunk's
+    worlds one after the other, each batched over the chunk's individuals. The controller is
+    kept across worlds (every world gives it the same body; each episode resets it).
+    """
 
     def __init__(self, setup: EvalSetup) -> None:
         self.setup = setup
         self._world: World | None = None
+        self._world_index = -1
         self._controller: Controller | None = None
-        world = setup.world
-        self._bounds = (
-            arena_bounds(world.arena.segments()) if isinstance(world, SceneSpec) else None
-        )
+        self._bounds = [
+            arena_bounds(w.arena.segments()) if isinstance(w, SceneSpec) else None
+            for w in setup.training_worlds
+        ]
 
     def close(self) -> None:
         if self._world is not None:
             self._world.close()
         self._world = self._controller = None
+        self._world_index = -1
 
-    def _ensure(self, batch: int) -> tuple[World, Controller]:
+    def _ensure(self, batch: int, world: int = 0) -> tuple[World, Controller]:
         if self._world is None or self._world.batch != batch:
             self.close()
-            self._world = make_world(self.setup.world, batch, self.setup.engine)
+        if self._world is None or self._world_index != world:
+            if self._world is not None:
+                self._world.close()
+            self._world = make_world(self.setup.training_worlds[world], batch, self.setup.engine)
+            self._world_index = world
+        if self._controller is None:
             self._controller = self.setup.controller()
-        assert self._controller is not None
         return self._world, self._controller
 
     def task(self) -> Task:
@@ -90,10 +108,11 @@ class ChunkEvaluator:
         return SignalActuators(controller, self.setup.signals)
 
     def fitness_for_seeds(
-        self, genes: np.ndarray, seeds: list, epochs: list[int] | None = None
+        self, genes: np.ndarray, seeds: list, epochs: list[int] | None = None, world: int = 0
     ) -> tuple[np.ndarray, list[str]]:
         """Fitness of episode ``k`` = genome row ``k`` with seed ``seeds[k]`` (epoch index
-        ``epochs[k]``, default 0), in world batches of equal size."""
+        ``epochs[k]``, default 0) in training world ``world``, in world batches of equal
+        size."""
         epochs = [0] * len(seeds) if epochs is None else epochs
         jobs = len(seeds)
         out = np.full(jobs, np.nan)
@@ -106,7 +125,8 @@ class ChunkEvaluator:
             stop = min(start + size, jobs)
             pad = list(range(start, stop)) + [stop - 1] * (size - (stop - start))
             try:
-                fit = self._episodes(genes[pad], [seeds[k] for k in pad], [epochs[k] for k in pad])
+                fit = self._episodes(genes[pad], [seeds[k] for k in pad],
+                                     [epochs[k] for k in pad], world=world)
                 out[start:stop] = fit[: stop - start]
             except Exception:  # noqa: BLE001 - a failed evaluation is the worst, and logged
                 errors.append(traceback.format_exc())
@@ -115,14 +135,14 @@ class ChunkEvaluator:
 
     def _episodes(
         self, genes: np.ndarray, seeds: list, epochs: list[int],
-        meter: BehaviourMeter | None = None,
+        meter: BehaviourMeter | None = None, world: int = 0,
     ) -> np.ndarray:
-        world, ctl = self._ensure(len(seeds))
+        env, ctl = self._ensure(len(seeds), world)
         install(ctl, self.setup.gmap, genes)
         task = self.task()
-        task.reset(len(seeds), self._bounds)
-        on_trial, on_step = meter.hooks(world, task.done) if meter is not None else (None, None)
-        play(world, self.policy(ctl), seeds, self.setup.plan, epochs=epochs, task=task,
+        task.reset(len(seeds), self._bounds[world])
+        on_trial, on_step = meter.hooks(env, task.done) if meter is not None else (None, None)
+        play(env, self.policy(ctl), seeds, self.setup.plan, epochs=epochs, task=task,
              on_trial=on_trial, on_step=on_step)
         return task.fitness()
 
@@ -147,7 +167,8 @@ class ChunkEvaluator:
         return fitness, meter.result() if meter is not None else None
 
     def evaluate(self, chunk: Chunk) -> ChunkResult:
-        """Raw fitness ``(n, rows)`` of a chunk (rows = trials × epochs); idempotent."""
+        """Raw fitness ``(n, worlds × rows)`` of a chunk (rows = trials × epochs; the
+        generation's worlds, world-major); idempotent."""
         rows, seed = self.setup.episodes_per_genome, self.setup.run_seed
         epochs = self.setup.plan.epochs
         genes = np.repeat(np.asarray(chunk.genes, dtype=np.float64), rows, axis=0)
@@ -157,8 +178,15 @@ class ChunkEvaluator:
             for r in range(rows)
         ]
         epoch_of = [r % epochs for _ in chunk.individuals for r in range(rows)]
-        fit, errors = self.fitness_for_seeds(genes, seeds, epoch_of)
-        return ChunkResult(fit.reshape(len(chunk.individuals), rows), tuple(errors))
+        worlds = (self.setup.generation_worlds(chunk.generation) if chunk.worlds is None
+                  else chunk.worlds)
+        n = len(chunk.individuals)
+        parts, errors = [], []
+        for w in worlds:  # the same seeds in every world: one world alone is a plain run
+            fit, more = self.fitness_for_seeds(genes, seeds, epoch_of, world=w)
+            parts.append(fit.reshape(n, rows))
+            errors += more
+        return ChunkResult(np.concatenate(parts, axis=1), tuple(errors))
 
 
 class Evaluator:

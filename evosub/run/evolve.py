@@ -34,7 +34,7 @@ from evosub.run.checks import check_runnable
 from evosub.run.evaluate import Evaluator
 from evosub.run.folder import RunError, RunFolder
 from evosub.run.optimisers import Optimiser, make_optimiser
-from evosub.run.setup import genome_maps, install, stage_setup
+from evosub.run.setup import EvalSetup, genome_maps, install, stage_setup
 from evosub.run.validation import ValidatedChampion, Validator
 from evosub.spec.experiment import Experiment, ExperimentSpec, check_experiment
 from evosub.spec.reader import dump, load
@@ -65,7 +65,11 @@ def portable(experiment: Experiment) -> ExperimentSpec:
         return ref
 
     spec = experiment.spec
-    return replace(spec, world=fix(spec.world), stages=tuple(
+    evolution = spec.evolution
+    if evolution.worlds is not None:
+        evolution = replace(evolution, worlds=replace(
+            evolution.worlds, names=tuple(fix(n) for n in evolution.worlds.names)))
+    return replace(spec, world=fix(spec.world), evolution=evolution, stages=tuple(
         replace(s, world=None if s.world is None else fix(s.world)) for s in spec.stages))
 
 
@@ -229,22 +233,26 @@ class Run:
         validator = None if check is None else Validator(
             setup, check, spec.evolution.aggregate, self.stage)
         try:
-            self._generations(evaluator, validator, controller, budget)
+            self._generations(evaluator, validator, controller, budget, setup)
         finally:
             if validator is not None:
                 validator.close()
         self.plot()
 
     def _generations(self, evaluator: Evaluator, validator: Validator | None,
-                     controller: Controller, budget: int) -> None:
+                     controller: Controller, budget: int, setup: EvalSetup) -> None:
         spec, stage = self.spec, self.spec.stages[self.stage]
         optimiser = self.optimiser
         assert optimiser is not None
         while optimiser.generation < budget and not self._reached_target():
             start = time.perf_counter()
             genes = optimiser.ask()
-            raw = evaluator.evaluate(genes, len(self.metrics))
-            fitness = aggregate_fitness(raw[:, None, :], trials=spec.evolution.aggregate)
+            generation = len(self.metrics)
+            raw = evaluator.evaluate(genes, generation)
+            worlds = setup.generation_worlds(generation)
+            fitness = aggregate_fitness(raw.reshape(len(genes), len(worlds), -1),
+                                        environments=setup.world_reduction(),
+                                        trials=spec.evolution.aggregate)
             stats = optimiser.tell(fitness)
             done = self.metrics[-1]["total_evaluations"] if self.metrics else 0
             self.metrics.append({
@@ -253,6 +261,8 @@ class Run:
                 "evaluations": int(raw.size), "total_evaluations": int(done + raw.size),
                 "nonfinite": stats.n_nonfinite,
             })
+            if setup.world_aggregate == "random":
+                self.metrics[-1]["world"] = worlds[0]
             if validator is not None and self._validates(stats.generation, budget):
                 checked, self.validated, errors = validator.validate(
                     genes, fitness, stats.generation, self.validated)

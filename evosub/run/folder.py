@@ -46,8 +46,9 @@ METRICS_COLUMNS = (
     "stage", "generation", "best", "mean", "median", "std", "evaluations", "total_evaluations",
     "nonfinite", "seconds",
 )
-OPTIONAL_COLUMNS = ("validation", "transfer_gap")
-"""Written when the rows have them (``evolution.validation``)."""
+OPTIONAL_COLUMNS = ("validation", "transfer_gap", "world")
+"""Written when the rows have them (``evolution.validation``; ``world``: the index of the
+world a generation was evaluated in under ``evolution.worlds.aggregate: random``)."""
 _CKPT = re.compile(r"^ckpt-(\d{6,})\.json$")
 
 

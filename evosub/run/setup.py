@@ -23,6 +23,10 @@ from evosub.spec.experiment import Experiment, ExperimentSpec, body
 from evosub.worlds.engines import WorldSpec
 from evosub.worlds.episode import TrialPlan, single_trial
 
+WORLD_TAG = 2**32 - 3
+"""Second entry of the seed of ``random``'s per-generation world draw (apart from episode
+seeds, whose second entry is a generation, and validation's ``2**32 - 2``)."""
+
 
 @dataclass(frozen=True, eq=False)
 class EvalSetup:
@@ -40,6 +44,10 @@ class EvalSetup:
         run_seed: First entry of every episode's ``SeedSequence``.
         batch: Most episodes one world steps in lockstep (speed only, never results).
         signals: ``{actuator: signal}`` for actuators a controller signal drives.
+        worlds: The worlds each individual is evaluated in (``evolution.worlds``); empty:
+            ``world`` alone.
+        world_aggregate: How the worlds' fitness is combined: ``mean``, ``worst``, or
+            ``random`` (one world per generation, :meth:`generation_worlds`).
     """
 
     architecture: ArchitectureSpec
@@ -53,6 +61,31 @@ class EvalSetup:
     run_seed: int
     batch: int = 40
     signals: dict[str, str] = field(default_factory=dict)
+    worlds: tuple[WorldSpec, ...] = ()
+    world_aggregate: str = "mean"
+
+    @property
+    def training_worlds(self) -> tuple[WorldSpec, ...]:
+        """The worlds training evaluates in, in order (``world`` alone by default)."""
+        return self.worlds or (self.world,)
+
+    def generation_worlds(self, generation: int) -> tuple[int, ...]:
+        """Indices of the worlds generation ``generation`` is evaluated in.
+
+        Every world, except with ``random``: one drawn from
+        ``SeedSequence([run_seed, WORLD_TAG, generation])`` — a function of the generation
+        alone, so a resumed run draws what it would have drawn, and no state is saved.
+        """
+        n = len(self.training_worlds)
+        if self.world_aggregate != "random":
+            return tuple(range(n))
+        rng = np.random.default_rng(np.random.SeedSequence([self.run_seed, WORLD_TAG,
+                                                            int(generation)]))
+        return (int(rng.integers(n)),)
+
+    def world_reduction(self) -> str:
+        """The reduction over the evaluated worlds (one world under ``random``: its fitness)."""
+        return "mean" if self.world_aggregate == "random" else self.world_aggregate
 
     @property
     def episodes_per_genome(self) -> int:
@@ -147,6 +180,9 @@ def stage_setup(
         trials=spec.evolution.trials if trials is None else trials,
         run_seed=spec.evolution.seed,
         batch=spec.evolution.batch if batch is None else batch,
+        worlds=experiment.worlds,
+        world_aggregate=(spec.evolution.worlds.aggregate if spec.evolution.worlds is not None
+                         else "mean"),
     )
     signals = signal_actuators(task, setup.controller(), experiment.source)
     return replace(setup, signals=signals) if signals else setup

@@ -69,11 +69,19 @@ class Validator:
               ) -> tuple[np.ndarray, list[str]]:
         """``(K,)`` validation scores of genomes ``(K, L)`` and any evaluation errors."""
         k, rows = genes.shape[0], len(self._entropy)
-        seeds = [np.random.SeedSequence(e) for _ in range(k) for e in self._entropy]
-        raw, errors = (evaluator or self._evaluator).fitness_for_seeds(
-            np.repeat(np.asarray(genes, dtype=np.float64), rows, axis=0), seeds, self._epochs * k
-        )
-        return aggregate_fitness(raw.reshape(k, 1, rows), trials=self.aggregate), errors
+        repeated = np.repeat(np.asarray(genes, dtype=np.float64), rows, axis=0)
+        parts, errors = [], []
+        # every training world (under ``random`` too: a champion is judged on all of them)
+        for world in range(len(self.setup.training_worlds)):
+            seeds = [np.random.SeedSequence(e) for _ in range(k) for e in self._entropy]
+            raw, more = (evaluator or self._evaluator).fitness_for_seeds(
+                repeated, seeds, self._epochs * k, world=world)
+            parts.append(raw.reshape(k, 1, rows))
+            errors += more
+        fitness = aggregate_fitness(np.concatenate(parts, axis=1),
+                                    environments=self.setup.world_reduction(),
+                                    trials=self.aggregate)
+        return fitness, errors
 
     def validate(
         self, genes: np.ndarray, fitness: np.ndarray, generation: int,

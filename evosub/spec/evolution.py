@@ -175,6 +175,35 @@ class ValidationSpec:
             raise SpecValueError("engine", unknown_engine(self.engine))
 
 
+WORLD_AGGREGATIONS = ("mean", "worst", "random")
+
+
+@dataclass(frozen=True)
+class WorldsSpec:
+    """Evaluate every individual in several worlds: ``evolution.worlds``.
+
+    Seed 002 asks whether a controller evolved in one environment is general, and trains one in
+    eight at once (§4): each individual plays its episodes in every world of ``names`` (stock
+    scene names or files, relative to the experiment file, as ``world:``) and its fitness is
+    the ``mean`` over them (§4.2: evolution may sacrifice one world for the others), the
+    ``worst`` (§4.3: the weakest world counts), or — ``random`` — the fitness in one world
+    drawn afresh each generation for the whole population (§4.1, which the seed found never
+    converges). Trials are reduced first (``evolution.aggregate``), then worlds. The
+    experiment's ``world`` stays the one a replay shows; it need not be in the list.
+    """
+
+    names: tuple[str, ...]
+    aggregate: Literal["mean", "worst", "random"] = "mean"
+
+    def __post_init__(self) -> None:
+        if not self.names:
+            raise SpecValueError("names", "needs at least one world (expected a list of scene "
+                                 "names or files)")
+        seen = [n for i, n in enumerate(self.names) if n in self.names[:i]]
+        if seen:
+            raise SpecValueError("names", f"world {seen[0]!r} is listed twice")
+
+
 @dataclass(frozen=True)
 class EvolutionSpec:
     """The GA and its budget.
@@ -188,7 +217,8 @@ class EvolutionSpec:
     instead; ``population``, ``selection``, ``elitism``, crossover and ``mutations`` are the GA's
     and are not used then. ``target`` stops a stage as soon as a genome's fitness reaches it
     (pole balancing: the steps that count as solved); the evaluation that first reached it is
-    logged and reported.
+    logged and reported. ``worlds`` evaluates every individual in several worlds
+    (:class:`WorldsSpec`).
     """
 
     population: int = 80
@@ -209,6 +239,7 @@ class EvolutionSpec:
     esp: ESPSpec = field(default_factory=ESPSpec)
     target: float | None = None
     validation: ValidationSpec | None = None
+    worlds: WorldsSpec | None = None
 
     def __post_init__(self) -> None:
         if self.optimiser == "esp" and self.genome.encoding != "real":

@@ -13,6 +13,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
+import yaml
+
 from evosub.arbitration import Controller
 from evosub.errors import Source, SpecError, SpecValueError
 from evosub.spec.architecture import ArchitectureSpec, build_controller, check_architecture
@@ -24,7 +26,7 @@ from evosub.spec.evolution import (
     resolve_stages,
     stage_problems,
 )
-from evosub.spec.reader import load
+from evosub.spec.reader import compose, load, read_text
 from evosub.spec.scenes import load_scene, scene_path
 from evosub.spec.stock import find, stock_names
 from evosub.worlds.engines import (
@@ -131,6 +133,8 @@ class Experiment:
             configuration of the world a task brings (the cart-pole).
         path: The experiment file.
         stage_worlds: Each stage's world, in stage order.
+        worlds: The worlds every individual is evaluated in (``evolution.worlds``), in the
+            listed order; empty without it (each stage trains in its own world).
     """
 
     spec: ExperimentSpec
@@ -138,6 +142,7 @@ class Experiment:
     world: WorldSpec
     path: Path
     stage_worlds: tuple[WorldSpec, ...] = ()
+    worlds: tuple[WorldSpec, ...] = ()
 
     def stage(self, name: str) -> int:
         """The index of the stage called ``name``."""
@@ -185,8 +190,16 @@ def body(world: WorldSpec, task: TaskSpec) -> tuple[dict[str, int], tuple[str, .
 
 
 def stock_experiments() -> list[str]:
-    """The names of the experiments shipped in ``experiments/``."""
-    return stock_names("experiment")
+    """The names of the experiments shipped in ``experiments/`` (not the study files there,
+    which name an ``experiment`` instead of having an ``architecture``)."""
+    out = []
+    for name in stock_names("experiment"):
+        path = find("experiment", name)
+        node = compose(read_text(path), str(path))
+        keys = {k.value for k, _ in node.value} if isinstance(node, yaml.MappingNode) else set()
+        if "architecture" in keys or "experiment" not in keys:
+            out.append(name)
+    return out
 
 
 def experiment_path(name_or_path: str | Path) -> Path:
@@ -264,8 +277,33 @@ def check_experiment(spec: ExperimentSpec, source: Source, path: Path) -> Experi
                            stage.task)
         for i, stage in enumerate(spec.stages)
     )
-    _check_zones(spec.episode, worlds, source)
-    return Experiment(spec, source, world, path, worlds)
+    training = _training_worlds(spec, path.parent, source, world)
+    _check_zones(spec.episode, worlds + training, source)
+    return Experiment(spec, source, world, path, worlds, training)
+
+
+def _training_worlds(
+    spec: ExperimentSpec, base: Path, source: Source, world: WorldSpec
+) -> tuple[WorldSpec, ...]:
+    """The worlds of ``evolution.worlds``, each loaded and checked to give the controller the
+    body the experiment's world gives it (the same channels and actuators)."""
+    if spec.evolution.worlds is None:
+        return ()
+    for i, stage in enumerate(spec.stages):
+        if stage.world != spec.world:
+            raise source.error(("stages", i, "world"), "a stage cannot have its own world when "
+                               "evolution.worlds lists the worlds every stage is evaluated in")
+    out = []
+    want = interface(world)
+    for i, name in enumerate(spec.evolution.worlds.names):
+        key = ("evolution", "worlds", "names", i)
+        scene = resolve_world(spec, base, source, name, key)
+        if interface(scene) != want:
+            raise source.error(key, f"world {name!r} gives the robot other channels or "
+                               f"actuators than world {spec.world!r} (expected the same robot "
+                               "in every world)")
+        out.append(scene)
+    return tuple(out)
 
 
 def _check_zones(episode: EpisodeSpec, worlds: tuple[WorldSpec, ...], source: Source) -> None:

@@ -17,6 +17,7 @@ import numpy as np
 from evosub.registry import Registry, UnknownNameError
 from evosub.worlds.tasks.balance import BalanceTask, SinglePoleTask
 from evosub.worlds.tasks.base import Bounds, Task, TaskError
+from evosub.worlds.tasks.coverage import CoverageGrid, CoverageTask
 from evosub.worlds.tasks.phi import (
     CollectTask,
     ObjectLedger,
@@ -30,6 +31,8 @@ __all__ = [
     "BalanceTask",
     "Bounds",
     "CollectTask",
+    "CoverageGrid",
+    "CoverageTask",
     "ObjectLedger",
     "PhiTask",
     "RewardEndTask",
@@ -49,6 +52,7 @@ TASKS: Registry[type[Task]] = Registry(
     {
         "phi": PhiTask,
         "collect": CollectTask,
+        "coverage": CoverageTask,
         "reward_time": RewardTimeTask,
         "reward_end": RewardEndTask,
         "single_pole": SinglePoleTask,

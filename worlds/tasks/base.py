@@ -33,6 +33,8 @@ class Task:
     Attributes:
         life: Control steps the fitness is normalised by (the episode's steps).
         needs_objects: Whether ``step`` needs the object positions.
+        needs_poses: Whether the task is shown the robot's pose (:meth:`see_poses`): no
+            sensor channel carries it, and a coverage score is made of it.
         world: The world the task brings with it (``"pole"``: the cart-pole), or ``None`` for
             a task scored in an experiment's scene.
         signals: ``{actuator: parameter}``: world actuators driven by a controller signal
@@ -40,6 +42,7 @@ class Task:
     """
 
     needs_objects: ClassVar[bool] = False
+    needs_poses: ClassVar[bool] = False
     world: ClassVar[str | None] = None
     signals: ClassVar[Mapping[str, str]] = {}
     life: int = 200
@@ -53,6 +56,10 @@ class Task:
 
     def start_trial(self, trial: int, side: np.ndarray) -> None:
         """A trial starts; ``side`` ``(P,)`` is each entry's reward alternative during it."""
+
+    def see_poses(self, poses: np.ndarray) -> None:
+        """The robot's pose ``(P, 3)`` once a trial is set up and after every control step
+        (called only when ``needs_poses``)."""
 
     def end_trial(self, trial: int) -> None:
         """The trial's last step was taken."""

@@ -1,0 +1,19 @@
+name: coverage_study
+description: >
+  Seed 002 (R7): is a controller evolved in one environment general? The
+  coverage experiment (experiments/coverage.yaml: Type 1 robot, 18-weight
+  perceptron, 30 s, 0.3 m grid, 100 individuals, 250 generations) trained in
+  each of the eight 3 x 3 m environments alone (its Table 3: every champion
+  tested in all eight), and in all eight at once with the mean (§4.2) and the
+  worst case (§4.3) as fitness, and with one environment drawn at random per
+  generation (§4.1). Every champion is tested in all eight worlds on the
+  kinematic engine it was evolved on and in pybullet.
+experiment: coverage.yaml
+worlds: [coverage_a, coverage_b, coverage_c, coverage_d, coverage_e, coverage_f, coverage_g, coverage_h]
+labels: [a, b, c, d, e, f, g, h]
+single: true
+combined: [mean, worst, random]
+# every run advances 50 generations a round, so a study stopped early has all
+# its runs equally far, and the table is rewritten after every round
+rounds: 5
+test_engines: [kinematic, pybullet]
