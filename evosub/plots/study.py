@@ -54,7 +54,9 @@ def worlds_png(
         xy = None if paths is None else paths[k]
         if xy is not None and cell is not None:
             _cells(ax, scene, xy, cell)
-        draw_scene(ax, scene)
+        # walls to scale: a panel is about 3 inches across the arena's width
+        x0, _, x1, _ = arena_bounds(scene.arena.segments())
+        draw_scene(ax, scene, wall_points=scene.arena.wall_thickness / (x1 - x0) * 3.0 * 72)
         if xy is not None:
             ax.plot(xy[:, 0], xy[:, 1], color="#1f4e99", lw=0.9)
             ax.plot(*xy[-1], "s", color="#d62728", ms=4)
@@ -91,8 +93,8 @@ def matrix_png(
     for j in range(values.shape[1]):
         col = np.where(np.isfinite(values[:, j]), values[:, j], -np.inf)
         if np.isfinite(col.max()):
-            for i in np.flatnonzero(col == col.max()):
-                ax.add_patch(Rectangle((j - 0.5, i - 0.5), 1, 1, fill=False, ec="#d62728",
+            for row in np.flatnonzero(col == col.max()).tolist():
+                ax.add_patch(Rectangle((j - 0.5, row - 0.5), 1, 1, fill=False, ec="#d62728",
                                        lw=1.5))
     ax.set_xticks(range(len(columns)), columns)
     ax.set_yticks(range(len(rows)), rows)

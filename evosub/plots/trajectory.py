@@ -18,8 +18,13 @@ from evosub.worlds.scene import SceneSpec
 ZONE_COLOURS = {"charger": "#444444", "reward": "#9a9a9a", "poison": "#e8b4b4", "plain": "#cccccc"}
 
 
-def draw_scene(ax: plt.Axes, scene: SceneSpec, objects: np.ndarray | None = None) -> None:
-    """Walls, obstacles, zones, lights and (optionally) object positions."""
+def draw_scene(ax: plt.Axes, scene: SceneSpec, objects: np.ndarray | None = None,
+               wall_points: float | None = None) -> None:
+    """Walls, obstacles, zones, lights and (optionally) object positions.
+
+    Walls are drawn ``wall_points`` wide (default: a width that reads well on a 6-inch figure
+    of a table-top arena; a figure of a larger arena passes its own to keep walls to scale).
+    """
     for zone in scene.zones:
         colour = ZONE_COLOURS[zone.kind]
         alpha = 0.9 if zone.enabled else 0.25
@@ -40,7 +45,8 @@ def draw_scene(ax: plt.Axes, scene: SceneSpec, objects: np.ndarray | None = None
         ax.annotate(zone.name, zone.position, ha="center", va="center", fontsize=6, color="w")
     t = scene.arena.wall_thickness
     for (ax0, ay0), (bx, by) in scene.arena.segments():
-        ax.plot([ax0, bx], [ay0, by], color="#555555", lw=max(1.0, 300 * t), solid_capstyle="butt")
+        lw = max(1.0, 300 * t) if wall_points is None else max(0.5, wall_points)
+        ax.plot([ax0, bx], [ay0, by], color="#555555", lw=lw, solid_capstyle="butt")
     for ob in scene.obstacles:
         if ob.shape == "cylinder":
             ax.add_patch(Circle(ob.position, ob.radius, color="#777777"))
