@@ -257,3 +257,35 @@ def test_bad_configuration_is_refused_at_construction(kwargs: dict, message: str
 def test_no_seed_is_refused() -> None:
     with pytest.raises(TypeError, match="rng must be"):
         GeneticAlgorithm(ONE_MAX, 10, None)  # type: ignore[arg-type]
+
+
+def _seed002_ga(seed: int) -> GeneticAlgorithm:
+    """The generality paper's GA (§2.4), as experiments/coverage.yaml configures it."""
+    layout = GenomeLayout((Segment("w", "real", 18, low=-1.0, high=1.0),))
+    return GeneticAlgorithm(layout, 100, seed, selection="proportional", elitism=0,
+                            crossover="uniform", crossover_prob=1.0,
+                            crossover_params={"swap_prob": 0.5},
+                            mutations=[{"kind": "uniform_replacement", "rate": 0.1,
+                                        "per": "individual"}])
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_seed002_children_are_gene_wise_mixes_with_one_fresh_gene_in_about_a_tenth(
+    seed: int,
+) -> None:
+    ga = _seed002_ga(seed)
+    parents = ga.ask()
+    fitness = np.random.default_rng(seed).uniform(0.0, 1.0, 100)
+    fitness[:50] = 0.0  # the roulette never picks a parent of fitness 0 (eq. 3)
+    ga.tell(fitness)
+    children = ga.ask()
+    allowed = parents[50:]
+    # a gene is inherited if some selectable parent has that value at that position
+    inherited = (children[:, None, :] == allowed[None, :, :]).any(axis=1)
+    fresh = (~inherited).sum(axis=1)
+    assert fresh.max() <= 1  # at most one gene replaced, the rest from the parents
+    assert 3 <= int((fresh == 1).sum()) <= 20  # Bernoulli(0.1) over 100 children
+    assert np.all(np.abs(children) <= 1.0)
+    # each child mixes two parents gene by gene: it rarely equals either parent whole
+    whole = (children[:, None, :] == allowed[None, :, :]).all(axis=2).any(axis=1)
+    assert whole.sum() < 10
