@@ -17,3 +17,7 @@ combined: [mean, worst, random]
 # its runs equally far, and the table is rewritten after every round
 rounds: 5
 test_engines: [kinematic, pybullet]
+# beyond the paper: every champion also meets 12 generated layouts of the same
+# three kinds (4 each) that no run trained in; held_out.md reports the gap
+held_out: 12
+held_out_seed: 0

@@ -34,7 +34,8 @@ from evosub.run.champion import RunChampion, load_champion
 from evosub.run.evolve import evolve, resume
 from evosub.run.folder import RunFolder
 from evosub.run.setup import episode_seed, install
-from evosub.spec.experiment import Experiment
+from evosub.spec.experiment import Experiment, resolve_world
+from evosub.spec.layouts import write_layouts
 from evosub.spec.study import Study, StudyRun, study_runs, study_scenes
 from evosub.worlds.engines import make_world
 from evosub.worlds.episode import SignalActuators, play
@@ -144,7 +145,57 @@ def report(study: Study, out: Path, runs: list[StudyRun], scenes: list[SceneSpec
                                   [str(r["run"]) for r in mine], [*labels, "mean", "worst"],
                                   title=f"{study.spec.name} ({engine})"))
     written.append(curves_png(out / "curves.png", curves, title=study.spec.name))
+    if study.spec.held_out:
+        written += held_out_report(study, out, runs, rows, engines[0], say)
     return written
+
+
+def held_out_report(study: Study, out: Path, runs: list[StudyRun],
+                    rows: list[dict[str, object]], engine: str, say: Say) -> list[Path]:
+    """Every champion on generated layouts no run trained in: the generality gap.
+
+    Writes ``held_out/held_out_NN.yaml`` (the layouts), ``held_out.csv`` and
+    ``held_out.md`` (per run: the mean over the study's worlds, the mean and the worst over the
+    held-out layouts, and the gap between the two means) and ``held_out.png``.
+    """
+    base = load_champion(next(r.folder for r in runs if _done(r.folder))).experiment
+    files = write_layouts(out / "held_out", study.spec.held_out, study.spec.held_out_seed)
+    scenes = []
+    for path in files:
+        scene = resolve_world(base.spec, path.parent, study.source, str(path.resolve()),
+                              ("held_out",))
+        assert isinstance(scene, SceneSpec)
+        scenes.append(scene)
+    table: list[dict[str, float | str]] = []
+    for run in runs:
+        if _done(run.folder) == 0:
+            continue
+        champion = load_champion(run.folder)
+        scores = [play_champion(champion, scene, engine)[0] for scene in scenes]
+        trained = next(float(r["mean"]) for r in rows  # type: ignore[arg-type]
+                       if r["run"] == run.label and r["engine"] == engine)
+        table.append({"run": run.label, "study_mean": trained,
+                      "held_out_mean": float(np.mean(scores)),
+                      "held_out_worst": float(np.min(scores)),
+                      "gap": trained - float(np.mean(scores)),
+                      **{p.stem: s for p, s in zip(files, scores)}})
+        say(f"tested the champion of {run.label} on {len(scenes)} held-out layouts")
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, fieldnames=list(table[0]), lineterminator="\n")
+    writer.writeheader()
+    for row in table:
+        writer.writerow({k: f"{v:.4f}" if isinstance(v, float) else v for k, v in row.items()})
+    lines = [f"**held out** ({engine}; {len(scenes)} generated layouts, coverage %)\n",
+             "| trained | study worlds, mean | held out, mean | held out, worst | gap |",
+             "|---|---:|---:|---:|---:|"]
+    for row in table:
+        pct = [100 * float(row[k]) for k in ("study_mean", "held_out_mean", "held_out_worst")]
+        lines.append(f"| {row['run']} | {pct[0]:.0f} | {pct[1]:.0f} | {pct[2]:.0f} | "
+                     f"{100 * float(row['gap']):+.0f} |")
+    return [write_text(out / "held_out.csv", buf.getvalue()),
+            write_text(out / "held_out.md", "\n".join(lines) + "\n"),
+            worlds_png(out / "held_out.png", scenes, [p.stem for p in files],
+                       title=f"{study.spec.name}: held-out layouts")]
 
 
 def _markdown(rows: list[dict[str, object]], labels: list[str], engines: tuple[str, ...]) -> str:

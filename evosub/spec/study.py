@@ -15,6 +15,8 @@ which worlds, and which of those runs; ``evosub study FILE --out DIR`` runs them
     rounds: 5                        # advance every run in this many steps of the budget
     test_engines: [kinematic, pybullet]  # every champion is tested in every world on these
     sets: []                         # --set assignments for every run (evolution.population=10)
+    held_out: 0                      # also test on this many generated layouts (spec/layouts.py)
+    held_out_seed: 0
 
 The key ``experiment`` tells a study file from an experiment file (which has
 ``architecture``).
@@ -51,6 +53,8 @@ class StudySpec:
     rounds: int = 1
     test_engines: tuple[str, ...] = ("kinematic",)
     sets: tuple[str, ...] = ()
+    held_out: int = 0
+    held_out_seed: int = 0
     description: str = ""
 
     def __post_init__(self) -> None:
@@ -77,6 +81,8 @@ class StudySpec:
             raise SpecValueError("combined", "a study with single: false needs combined runs")
         if self.rounds < 1:
             raise SpecValueError("rounds", f"must be >= 1, got {self.rounds}")
+        if self.held_out < 0:
+            raise SpecValueError("held_out", f"must be >= 0, got {self.held_out}")
         if not self.test_engines:
             raise SpecValueError("test_engines", "needs at least one engine")
         for engine in self.test_engines:

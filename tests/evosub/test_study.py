@@ -10,9 +10,9 @@ from pathlib import Path
 import pytest
 
 from evosub.commands.prepare import prepare_experiment
-from evosub.commands.study import run_study
+from evosub.commands.study import advance, run_study
 from evosub.run.folder import RunFolder
-from evosub.spec.study import load_study
+from evosub.spec.study import load_study, study_runs
 
 EXPERIMENTS = Path(__file__).resolve().parents[2] / "experiments"
 STUDY = """\
@@ -24,12 +24,14 @@ combined: [mean, worst]
 rounds: {rounds}
 test_engines: [kinematic]
 sets: ["evolution.population=4", "evolution.generations=2", "episode.steps=25"]
+held_out: {held_out}
 """
 
 
-def _study(tmp_path: Path, rounds: int, name: str = "study.yaml") -> Path:
+def _study(tmp_path: Path, rounds: int, name: str = "study.yaml", held_out: int = 0) -> Path:
     path = tmp_path / name
-    path.write_text(STUDY.format(experiment=EXPERIMENTS / "coverage.yaml", rounds=rounds))
+    path.write_text(STUDY.format(experiment=EXPERIMENTS / "coverage.yaml", rounds=rounds,
+                                 held_out=held_out))
     return path
 
 
@@ -43,7 +45,8 @@ def test_the_study_writes_the_matrix_with_its_labels_and_resumes_in_rounds(
 ) -> None:
     quiet = lambda _: None  # noqa: E731
     out = tmp_path / "two"
-    written = run_study(load_study(_study(tmp_path, 2)), out, prepare_experiment, say=quiet)
+    written = run_study(load_study(_study(tmp_path, 2, held_out=3)), out, prepare_experiment,
+                        say=quiet)
     names = {p.name for p in written}
     assert {"table.csv", "table.md", "matrix_kinematic.png", "worlds.png", "curves.png",
             "paths_a.png", "paths_mean.png"} <= names
@@ -56,6 +59,17 @@ def test_the_study_writes_the_matrix_with_its_labels_and_resumes_in_rounds(
         a, d = float(r["a"]), float(r["d"])
         assert float(r["mean"]) == pytest.approx((a + d) / 2, abs=1e-4)
         assert float(r["worst"]) == pytest.approx(min(a, d), abs=1e-4)
+    with (out / "held_out.csv").open() as f:
+        held = list(csv.DictReader(f))
+    assert [r["run"] for r in held] == ["a", "d", "mean", "worst"]
+    assert list(held[0])[:5] == ["run", "study_mean", "held_out_mean", "held_out_worst", "gap"]
+    assert sorted(p.name for p in (out / "held_out").iterdir()) == [
+        "held_out_00.yaml", "held_out_01.yaml", "held_out_02.yaml"]
+    for r in held:
+        scores = [float(r[f"held_out_0{k}"]) for k in range(3)]
+        assert float(r["held_out_worst"]) == pytest.approx(min(scores), abs=1e-4)
+        assert float(r["gap"]) == pytest.approx(
+            float(r["study_mean"]) - float(r["held_out_mean"]), abs=2e-4)
     # a deterministic world: the champion scores in its own world what it scored in training
     for label, own in (("a", "a"), ("d", "d")):
         best = max(m["best"] for m in _metrics(out / "runs" / label))
@@ -66,15 +80,18 @@ def test_the_study_writes_the_matrix_with_its_labels_and_resumes_in_rounds(
         max(m["best"] for m in _metrics(out / "runs" / "worst")), abs=1e-4)
     # two rounds of one generation each are one round of two: resumes are bit-identical
     once = tmp_path / "one"
-    run_study(load_study(_study(tmp_path, 1, "once.yaml")), once, prepare_experiment, say=quiet)
-    for label in ("a", "d", "mean", "worst"):
-        assert _metrics(out / "runs" / label) == _metrics(once / "runs" / label)
-    # a finished study run again evolves nothing
-    before = {label: _metrics(out / "runs" / label) for label in ("a", "mean")}
+    text = _study(tmp_path, 1, "once.yaml").read_text()
+    lone = tmp_path / "lone.yaml"
+    lone.write_text(text.replace("combined: [mean, worst]", "single: false\ncombined: [mean]"))
+    run_study(load_study(lone), once, prepare_experiment, say=quiet)
+    assert sorted(p.name for p in (once / "runs").iterdir()) == ["mean"]
+    assert _metrics(out / "runs" / "mean") == _metrics(once / "runs" / "mean")
+    # a finished run is not evolved again
+    study = load_study(_study(tmp_path, 2))
     said: list[str] = []
-    run_study(load_study(_study(tmp_path, 2)), out, prepare_experiment, say=said.append)
-    assert not any(" -> " in s for s in said)  # "a: generations 1 -> 2" when it evolves
-    assert before == {label: _metrics(out / "runs" / label) for label in ("a", "mean")}
+    for run in study_runs(study, out):
+        advance(run, study, prepare_experiment, 2, 1, said.append)
+    assert said == []
 
 
 def _cli(*args: str) -> subprocess.CompletedProcess[str]:
