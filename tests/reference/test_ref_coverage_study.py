@@ -1,0 +1,56 @@
+"""R7 (DESIGN §5): the generality paper's coverage study, at its full budget.
+
+Slow: run by ``make reference``, never by ``make test``. ``evosub study
+experiments/coverage_study.yaml`` — 8 runs trained in one environment each, 3 trained in all
+eight (mean, worst, one at random per generation), 100 individuals × 250 generations each, on
+the kinematic engine, every champion then tested in all eight worlds in both engines: about
+6,250 generations of one world; several hours on this machine. The study goes to
+``$EVOSUB_REFERENCE_DIR/coverage_study`` (default ``runs/reference/``) and resumes from there,
+so an interrupted reference run continues where it stopped.
+
+The assertions are the paper's findings, not its numbers (its robot covers far more ground in
+30 s than a Type 1 at 0.5 m/s can, see docs/results/README.md, R7):
+
+- Table 3: each environment's best score is mostly on the diagonal — a controller is best in
+  the world it was trained in (at least 6 of the 8 columns);
+- §4.2 against §4.3: training on the worst case raises the worst environment's score over
+  training on the mean, and the mean costs the worst-case champion little (at most 10 points);
+- pybullet confirms the kinematic scores (each within 15 points).
+"""
+
+from __future__ import annotations
+
+import csv
+import os
+from pathlib import Path
+
+import pytest
+
+from evosub.commands.prepare import prepare_experiment
+from evosub.commands.study import run_study
+from evosub.spec.study import load_study
+
+pytestmark = pytest.mark.slow
+
+ROOT = Path(os.environ.get("EVOSUB_REFERENCE_DIR", "runs/reference"))
+STUDY = Path(__file__).resolve().parents[2] / "experiments" / "coverage_study.yaml"
+
+
+def test_r7_controllers_fit_their_world_and_the_worst_case_generalises() -> None:
+    out = ROOT / "coverage_study"
+    run_study(load_study(STUDY), out, prepare_experiment)
+    with (out / "table.csv").open() as f:
+        rows = list(csv.DictReader(f))
+    print((out / "table.md").read_text())
+    kin = {r["run"]: r for r in rows if r["engine"] == "kinematic"}
+    labels = list("abcdefgh")
+    on_diagonal = sum(
+        max(labels, key=lambda trained, c=column: float(kin[trained][c])) == column
+        for column in labels)
+    assert on_diagonal >= 6
+    assert float(kin["worst"]["worst"]) > float(kin["mean"]["worst"])
+    assert float(kin["worst"]["mean"]) >= float(kin["mean"]["mean"]) - 0.10
+    bullet = {r["run"]: r for r in rows if r["engine"] == "pybullet"}
+    for run, row in kin.items():
+        for world in labels:
+            assert abs(float(row[world]) - float(bullet[run][world])) <= 0.15, (run, world)
