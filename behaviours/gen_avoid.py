@@ -44,7 +44,8 @@ class AvoidLearner(Generator):
         window: Moving-window size of the performance indicator (seed: 30).
         speed: Wheel speed of forward/back; ``turn``: wheel speed of the turns.
         near: The module is idle (inactive, :meth:`idle`) where no IR reading exceeds
-            this: the evolution-and-learning chapter §1.5.1's Obstacle-Avoidance reads only the "proximity sensors"
+            this: the evolution-and-learning chapter §1.5.1's Obstacle-Avoidance reads only the
+            "proximity sensors"
             and its policy is "the minimization of the activation level of the proximity
             sensors" — with nothing near there is nothing to minimise, so it has no
             free-space behaviour. 0.05: above the IR noise, about 4 cm from a wall on the

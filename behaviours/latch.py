@@ -32,7 +32,8 @@ class Latch:
 
     With ``exclusive``, a held module is also *locked* (:meth:`holds`): arbitration lets
     nothing inhibit it and gives it every resource it drives, so no other module can break
-    it off. Recharge is exclusive: the evolution-and-learning chapter §1.5.1's Recharge "freezes every motor activity
+    it off. Recharge is exclusive: the evolution-and-learning chapter §1.5.1's Recharge "freezes
+    every motor activity
     until the battery charge indicator is on the full zone" — a robot that could be pulled
     off the charger would top up in sips.
 

@@ -180,7 +180,8 @@ RECHARGE = Preset(
 )
 """Freezes every motor until the battery reads full: once it has had control on the
 charger it is locked until ``battery >= full`` — nothing inhibits it and it keeps every
-motor (the evolution-and-learning chapter §1.5.1: "freezes every motor activity until the battery charge indicator is
+motor (the evolution-and-learning chapter §1.5.1: "freezes every motor activity until the battery
+charge indicator is
 on the full zone"; a recharge started is finished)."""
 
 AVOID = Preset(

@@ -170,6 +170,21 @@ def _assess(args: argparse.Namespace) -> int:
     return cmd_assess(args)
 
 
+def _study(args: argparse.Namespace) -> int:
+    from evosub.commands.prepare import prepare_experiment
+    from evosub.commands.study import run_study
+    from evosub.spec.study import load_study
+
+    study = load_study(args.file)
+    out = args.out or f"runs/{study.spec.name}"
+    say = (lambda _: None) if args.quiet else (lambda m: print(m, file=sys.stderr, flush=True))
+    written = run_study(study, out, prepare_experiment, workers=args.workers,
+                        report_only=args.report, say=say)
+    for f in written:
+        print(f"  wrote {f}")
+    return 0
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = Parser(
         prog="evosub",
@@ -184,8 +199,8 @@ def _parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     add_commands(sub, {
         "evolve": _evolve, "resume": _resume, "plot": _plot, "assess": _assess,
-        "validate": _validate, "replay": _replay, "graph": _graph, "pretrain": _pretrain,
-        "export": _export, "demo": _demo,
+        "study": _study, "validate": _validate, "replay": _replay, "graph": _graph,
+        "pretrain": _pretrain, "export": _export, "demo": _demo,
     })
     for command in sub.choices.values():  # "--generation 2" must not pass for --generations
         command.allow_abbrev = False

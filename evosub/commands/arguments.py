@@ -143,6 +143,15 @@ def add_commands(sub: Any, handlers: Mapping[str, Handler]) -> None:
     _allow_module(p)
     p.set_defaults(func=handlers["assess"])
 
+    p = sub.add_parser("study", help="train in each world and in all of them; test everywhere")
+    p.add_argument("file", help="a study file (experiments/coverage_study.yaml)")
+    p.add_argument("--out", help="the study's folder (default runs/<study name>)")
+    p.add_argument("--workers", type=positive_int, default=1, help="worker processes per run")
+    p.add_argument("--report", action="store_true",
+                   help="only test the champions so far and write the table and figures")
+    _allow_module(p)
+    p.set_defaults(func=handlers["study"])
+
     p = sub.add_parser("validate", help="check an experiment, scene or robot model file")
     p.add_argument("file", help="a YAML file, or a stock experiment, scene or robot name")
     _allow_module(p)

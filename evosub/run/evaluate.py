@@ -44,44 +44,62 @@ world batch is part-way through its steps), so a long generation can show how fa
 
 @dataclass(frozen=True, eq=False)
 class Chunk:
-    """Some individuals of one generation: indices into the population and their genes."""
+    """Some individuals of one generation: indices into the population and their genes.
+
+    ``worlds`` are the indices of the training worlds to play in (default: those of the
+    generation, :meth:`~evosub.run.setup.EvalSetup.generation_worlds`).
+    """
 
     generation: int
     individuals: np.ndarray  # (n,) int
     genes: np.ndarray  # (n, L)
+    worlds: tuple[int, ...] | None = None
 
 
 @dataclass(frozen=True, eq=False)
 class ChunkResult:
-    """Raw fitness ``(n, rows)`` of a chunk and the errors met while computing it."""
+    """Raw fitness ``(n, worlds × rows)`` of a chunk (world-major: the first ``rows`` columns
+    are the first world's) and the errors met while computing it."""
 
     fitness: np.ndarray
     errors: tuple[str, ...] = field(default=())
 
 
 class ChunkEvaluator:
-    """Evaluates chunks of one stage; owns its world and controller (one per process)."""
+    """Evaluates chunks of one stage; owns its world and controller (one per process).
+
+    With several training worlds it holds one at a time — a kinematic batch steps one scene,
+    and a pybullet batch of each of eight scenes would cost gigabytes — and plays a chunk's
+    worlds one after the other, each batched over the chunk's individuals. The controller is
+    kept across worlds (every world gives it the same body; each episode resets it).
+    """
 
     def __init__(self, setup: EvalSetup) -> None:
         self.setup = setup
         self._world: World | None = None
+        self._world_index = -1
         self._controller: Controller | None = None
-        world = setup.world
-        self._bounds = (
-            arena_bounds(world.arena.segments()) if isinstance(world, SceneSpec) else None
-        )
+        self._bounds = [
+            arena_bounds(w.arena.segments()) if isinstance(w, SceneSpec) else None
+            for w in setup.training_worlds
+        ]
 
     def close(self) -> None:
         if self._world is not None:
             self._world.close()
         self._world = self._controller = None
+        self._world_index = -1
 
-    def _ensure(self, batch: int) -> tuple[World, Controller]:
+    def _ensure(self, batch: int, world: int = 0) -> tuple[World, Controller]:
         if self._world is None or self._world.batch != batch:
             self.close()
-            self._world = make_world(self.setup.world, batch, self.setup.engine)
+        if self._world is None or self._world_index != world:
+            if self._world is not None:
+                self._world.close()
+            self._world = make_world(self.setup.training_worlds[world], batch, self.setup.engine)
+            self._world_index = world
+        if self._controller is None:
             self._controller = self.setup.controller()
-        assert self._controller is not None
         return self._world, self._controller
 
     def task(self) -> Task:
@@ -95,11 +113,11 @@ class ChunkEvaluator:
 
     def fitness_for_seeds(
         self, genes: np.ndarray, seeds: list, epochs: list[int] | None = None,
-        tick: Tick | None = None,
+        tick: Tick | None = None, world: int = 0,
     ) -> tuple[np.ndarray, list[str]]:
         """Fitness of episode ``k`` = genome row ``k`` with seed ``seeds[k]`` (epoch index
-        ``epochs[k]``, default 0), in world batches of equal size; ``tick`` sees the episodes
-        done after every control step."""
+        ``epochs[k]``, default 0) in training world ``world``, in world batches of equal
+        size; ``tick`` sees the episodes done after every control step."""
         epochs = [0] * len(seeds) if epochs is None else epochs
         jobs = len(seeds)
         out = np.full(jobs, np.nan)
@@ -114,7 +132,7 @@ class ChunkEvaluator:
             after_step = None if tick is None else self._stepper(tick, start, stop - start)
             try:
                 fit = self._episodes(genes[pad], [seeds[k] for k in pad], [epochs[k] for k in pad],
-                                     after_step=after_step)
+                                     after_step=after_step, world=world)
                 out[start:stop] = fit[: stop - start]
             except Exception:  # noqa: BLE001 - a failed evaluation is the worst, and logged
                 errors.append(traceback.format_exc())
@@ -137,13 +155,14 @@ class ChunkEvaluator:
     def _episodes(
         self, genes: np.ndarray, seeds: list, epochs: list[int],
         meter: BehaviourMeter | None = None, after_step: Callable[[], None] | None = None,
+        world: int = 0,
     ) -> np.ndarray:
-        world, ctl = self._ensure(len(seeds))
+        env, ctl = self._ensure(len(seeds), world)
         install(ctl, self.setup.gmap, genes)
         task = self.task()
-        task.reset(len(seeds), self._bounds)
-        on_trial, on_step = meter.hooks(world, task.done) if meter is not None else (None, None)
-        play(world, self.policy(ctl), seeds, self.setup.plan, epochs=epochs, task=task,
+        task.reset(len(seeds), self._bounds[world])
+        on_trial, on_step = meter.hooks(env, task.done) if meter is not None else (None, None)
+        play(env, self.policy(ctl), seeds, self.setup.plan, epochs=epochs, task=task,
              on_trial=on_trial, on_step=on_step, after_step=after_step)
         return task.fitness()
 
@@ -168,8 +187,9 @@ class ChunkEvaluator:
         return fitness, meter.result() if meter is not None else None
 
     def evaluate(self, chunk: Chunk, tick: Tick | None = None) -> ChunkResult:
-        """Raw fitness ``(n, rows)`` of a chunk (rows = trials × epochs); idempotent. ``tick``
-        sees the chunk's episodes done as they progress."""
+        """Raw fitness ``(n, worlds × rows)`` of a chunk (rows = trials × epochs; the
+        generation's worlds, world-major); idempotent. ``tick`` sees the chunk's episodes done,
+        over all its worlds, as they progress."""
         rows, seed = self.setup.episodes_per_genome, self.setup.run_seed
         epochs = self.setup.plan.epochs
         genes = np.repeat(np.asarray(chunk.genes, dtype=np.float64), rows, axis=0)
@@ -179,8 +199,22 @@ class ChunkEvaluator:
             for r in range(rows)
         ]
         epoch_of = [r % epochs for _ in chunk.individuals for r in range(rows)]
-        fit, errors = self.fitness_for_seeds(genes, seeds, epoch_of, tick)
-        return ChunkResult(fit.reshape(len(chunk.individuals), rows), tuple(errors))
+        worlds = (self.setup.generation_worlds(chunk.generation) if chunk.worlds is None
+                  else chunk.worlds)
+        n = len(chunk.individuals)
+        parts, errors = [], []
+        for i, w in enumerate(worlds):  # the same seeds in every world: one world alone is a
+            # plain run
+            sub = None if tick is None else _offset(tick, i * len(seeds))
+            fit, more = self.fitness_for_seeds(genes, seeds, epoch_of, sub, world=w)
+            parts.append(fit.reshape(n, rows))
+            errors += more
+        return ChunkResult(np.concatenate(parts, axis=1), tuple(errors))
+
+
+def _offset(tick: Tick, base: int) -> Tick:
+    """``tick`` for one world of a chunk: the episodes of the worlds before it come first."""
+    return lambda done: tick(base + done)
 
 
 class Evaluator:
@@ -188,22 +222,26 @@ class Evaluator:
 
     def __init__(self, backend: Any) -> None:
         self.backend = backend
-        self.rows = 1  # episodes per genome, of the stage configured
+        self.rows = 1  # episodes per genome and world, of the stage configured
+        self.setup: EvalSetup | None = None
 
     def configure(self, setup: EvalSetup) -> None:
         self.backend.configure(setup)
         self.rows = setup.episodes_per_genome
+        self.setup = setup
 
     def evaluate(self, genes: np.ndarray, generation: int,
                  progress: Callable[[float, int], None] | None = None) -> np.ndarray:
-        """Raw fitness ``(N, trials × epochs)``; errors are logged, their episodes are NaN.
+        """Raw fitness ``(N, worlds × trials × epochs)``; errors are logged, their episodes are
+        NaN.
 
         ``progress(done, total)`` sees the episodes evaluated so far: after every control step
         in this process, after each worker's chunk with a pool."""
         n = genes.shape[0]
         parts = np.array_split(np.arange(n), min(self.backend.workers, n))
         chunks = [Chunk(generation, idx, genes[idx]) for idx in parts if idx.size]
-        total = n * self.rows
+        worlds = 1 if self.setup is None else len(self.setup.generation_worlds(generation))
+        total = n * self.rows * worlds
         tick = None if progress is None else (lambda done: progress(done, total))
         results = self.backend.map(chunks, tick)
         for result in results:

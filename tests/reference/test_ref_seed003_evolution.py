@@ -1,11 +1,13 @@
-"""R1 and R2 (docs/architecture.md, "Reference experiments"): the evolution-and-learning chapter §1.5.1, evolved with the full budgets of the experiment files.
+"""R1 and R2 (docs/architecture.md, "Reference experiments"): the evolution-and-learning chapter
+§1.5.1, evolved with the full budgets of the experiment files.
 
 Slow (minutes): run by ``make reference``, never by ``make test``. Each run goes to
 ``runs/reference/<id>-seed<S>/`` and the report (best and mean per generation, wall time,
 evaluations per second, how many seeds reach the paper's threshold, and the champion re-scored on
 fresh episodes) is printed.
 
-Thresholds (the evolution-and-learning chapter figs. 1.18 and 1.20): R1 — the behaviour, not only the number: each
+Thresholds (the evolution-and-learning chapter figs. 1.18 and 1.20): R1 — the behaviour, not only
+the number: each
 champion on 20 fresh episodes (pybullet) beats the best robot that never recharges (the same
 architecture evolved with follow_light and recharge held off, the same budget:
 ``benchmarks/seed003_strategies.py``'s NO_RECHARGE), recharges fully at least once per life and
