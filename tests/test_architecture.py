@@ -25,14 +25,14 @@ FOLDERS = {
     "evosub.arbitration": "arbitration", "evosub.evolution": "evolution",
     "evosub.robots": "robots", "evosub.worlds": "worlds", "evosub.spec": "spec",
     "evosub.plots": "plots", "evosub.run": "run", "evosub.commands": "commands",
-    "evosub.cli": "cli",
+    "evosub.adapters": "adapters", "evosub.cli": "cli",
 }
 SOURCES = {
     "leaves": ["evosub/errors.py", "evosub/registry.py", "evosub/files.py"],
     "genomes": ["genomes"], "behaviours": ["behaviours"], "arbitration": ["arbitration"],
     "evolution": ["evolution"], "robots": ["robots"], "worlds": ["worlds"],
     "spec": ["evosub/spec"], "plots": ["evosub/plots"], "run": ["evosub/run"],
-    "commands": ["evosub/commands"], "cli": ["evosub/cli.py"],
+    "commands": ["evosub/commands"], "adapters": ["evosub/adapters"], "cli": ["evosub/cli.py"],
 }
 RUNTIME = {"leaves", "genomes", "behaviours", "arbitration", "evolution"}
 # What each folder may import, of evosub's folders and of the heavy third-party libraries.
@@ -49,7 +49,10 @@ MAY_IMPORT = {
     "run": RUNTIME | {"robots", "worlds", "spec", "plots", "numpy"},
     "commands": RUNTIME | {"robots", "worlds", "spec", "plots", "run", "numpy", "yaml",
                            "pybullet"},
-    "cli": RUNTIME | {"root", "spec", "plots", "commands", "numpy"},
+    # Each adapter is the one place its library is imported (DESIGN §1).
+    "adapters": RUNTIME | {"robots", "worlds", "spec", "plots", "run", "numpy", "gymnasium",
+                           "pettingzoo", "py_trees", "rclpy", "ray"},
+    "cli": RUNTIME | {"root", "spec", "plots", "commands", "adapters", "numpy"},
 }
 THIRD_PARTY = {"numpy", "networkx", "pybullet", "numba", "yaml", "matplotlib", "imageio",
                "ray", "rclpy", "gymnasium", "pettingzoo", "py_trees"}

@@ -154,15 +154,16 @@ class TrialPlan:
             return np.minimum(np.asarray(epochs) // per_side, n - 1).astype(np.int64)
         return np.array([int(rng.integers(n)) for rng in rngs], dtype=np.int64)
 
-    def side(self, first: np.ndarray, trial: int) -> np.ndarray:
-        """``(P,)`` the reward alternative during ``trial`` (0-based)."""
+    def side(self, first: np.ndarray, trial: int | np.ndarray) -> np.ndarray:
+        """``(P,)`` the reward alternative during ``trial`` (0-based; or ``(P,)``, per entry)."""
         if self.reward is None or self.reward.switch_after is None:
             return first
         n = len(self.reward.zones)
         return (first + trial // self.reward.switch_after) % n
 
-    def apply_zones(self, world: World, side: np.ndarray, trial: int) -> None:
-        """Enable the reward (and poison) zone of each entry's side for ``trial``."""
+    def apply_zones(self, world: World, side: np.ndarray, trial: int | np.ndarray) -> None:
+        """Enable the reward (and poison) zone of each entry's side for ``trial`` (one for the
+        batch, or ``(P,)``: each entry's own, as a stepped environment's entries are)."""
         if self.reward is not None:
             for k, name in enumerate(self.reward.zones):
                 world.set_zone_enabled(name, side == k)
