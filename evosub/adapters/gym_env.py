@@ -356,7 +356,8 @@ class ControllerPolicy:
         self.layout = layout
 
     def start(self, env: gymnasium.Env) -> None:
-        self.controller.reset(1, [env.unwrapped.controller_rng], scope="epoch")
+        unwrapped: EvosubEnv = env.unwrapped  # type: ignore[assignment]
+        self.controller.reset(1, [unwrapped.controller_rng], scope="epoch")
 
     def __call__(self, observation: np.ndarray, info: Mapping[str, Any]) -> np.ndarray:
         if info.get("new_trial") and info.get("trial", 0) > 0:

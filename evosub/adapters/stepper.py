@@ -26,7 +26,7 @@ concerned take their state from it. No step loops over entries in Python.
 from __future__ import annotations
 
 import copy
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -128,14 +128,15 @@ class SteppedEpisodes:
         self.obs: dict[str, np.ndarray] = {}
 
     # -- task hooks on some entries -----------------------------------------------------------
-    def _on_entries(self, mask: np.ndarray, hook: Callable[[Task], None]) -> None:
+    def _on_entries(self, mask: np.ndarray, hook: str, *args: Any) -> None:
+        """Call the task's ``hook(*args)`` for the entries of ``mask`` only."""
         if not mask.any():
             return
         if mask.all():
-            hook(self.task)
+            getattr(self.task, hook)(*args)
             return
         other = copy.deepcopy(self.task)
-        hook(other)
+        getattr(other, hook)(*args)
         splice(self.task, other, mask)
 
     def _start_trials(self, mask: np.ndarray) -> None:
@@ -145,10 +146,7 @@ class SteppedEpisodes:
             self.plan.apply_zones(self.world, side, self.trial)
             self.obs = self.world.observations()  # the floor as the switched zones make it
         for trial in np.unique(self.trial[mask]):
-            self._on_entries(
-                mask & (self.trial == trial),
-                lambda task, k=int(trial): task.start_trial(k, side),
-            )
+            self._on_entries(mask & (self.trial == trial), "start_trial", int(trial), side)
 
     # -- the environment's calls --------------------------------------------------------------
     def reset(
@@ -159,7 +157,7 @@ class SteppedEpisodes:
         entry; only those of ``mask`` are read) and ``epochs`` (the plan's epoch index, for
         its reward schedule; default 0). The readings of every entry."""
         todo = np.ones(self.batch, dtype=bool) if mask is None else np.asarray(mask, dtype=bool)
-        idx = np.flatnonzero(todo)
+        idx = [int(k) for k in np.flatnonzero(todo)]
         world_seeds, rngs, schedule_rngs = episode_streams([seeds[k] for k in idx])
         full: list[Seed] = [0] * self.batch
         for i, k in enumerate(idx):
@@ -169,14 +167,13 @@ class SteppedEpisodes:
             self._trial_seeds[k] = world_seeds[i].spawn(n) if n > 0 else []
         index = np.zeros(len(idx), dtype=np.int64) if epochs is None else np.asarray(
             [epochs[k] for k in idx], dtype=np.int64)
-        self.first[idx] = self.plan.first_sides(index, schedule_rngs)
+        self.first[todo] = self.plan.first_sides(index, schedule_rngs)
         self.obs = self.world.reset(full, None if todo.all() else todo)
         self.trial[todo] = 0
         self.t[todo] = 0
         self.running[todo] = True
         self.new_trial[todo] = True
-        batch, bounds = self.batch, self.bounds
-        self._on_entries(todo, lambda task: task.reset(batch, bounds))
+        self._on_entries(todo, "reset", self.batch, self.bounds)
         self._start_trials(todo)
         self.fitness[todo] = self.task.fitness()[todo]
         self._end_trials(todo & self.task.done())
@@ -215,10 +212,7 @@ class SteppedEpisodes:
         last = self.plan.trials - 1
         while ended.any():
             for trial in np.unique(self.trial[ended]):
-                self._on_entries(
-                    ended & (self.trial == trial),
-                    lambda task, k=int(trial): task.end_trial(k),
-                )
+                self._on_entries(ended & (self.trial == trial), "end_trial", int(trial))
             over = ended & (self.trial == last)
             done = self.task.done()
             terminated |= over & done
@@ -232,7 +226,7 @@ class SteppedEpisodes:
             self.new_trial |= nxt
             seeds: list[Seed] = [0] * self.batch
             for k in np.flatnonzero(nxt):
-                seeds[k] = self._trial_seeds[k][self.trial[k] - 1]
+                seeds[k] = self._trial_seeds[k][int(self.trial[k]) - 1]
             self.world.reset(seeds, nxt)
             self.obs = self.world.observations()
             self._start_trials(nxt)
