@@ -47,6 +47,14 @@ def _demo(args: argparse.Namespace) -> int:
     return 0
 
 
+def _ros2(args: argparse.Namespace) -> int:
+    from evosub.adapters.controllers import load_controller
+    from evosub.adapters.ros2 import run_node
+
+    load_controller(args.controller)  # a bad path is one line before ROS starts
+    return run_node(args.controller, args.ros_args)
+
+
 def _epoch_index(text: str) -> int:
     """``--epoch``: an epoch index, 0 or more (argparse reports anything else, exit 2)."""
     try:
@@ -218,6 +226,15 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=0, help="episode seed (default 0)")
     p.add_argument("--no-gif", action="store_true", help="skip the GIF")
     p.set_defaults(func=_demo)
+
+    p = sub.add_parser("ros2", help="run an evolved controller as a ROS 2 node (evosub[ros2])",
+                       description="Subscribe to <prefix>/<channel> (std_msgs/Float64MultiArray),"
+                       " step the controller, publish cmd_vel (geometry_msgs/Twist) and "
+                       "<prefix>/wheels; parameters and topics: docs/adapters.md.")
+    p.add_argument("controller", help="a run folder, its champion.json, or a controller.json")
+    p.add_argument("ros_args", nargs=argparse.REMAINDER,
+                   help="--ros-args -p mode:=lockstep -p control_dt:=0.5 -r cmd_vel:=... ")
+    p.set_defaults(func=_ros2)
     for command in sub.choices.values():  # "--generation 2" must not pass for --generations
         command.allow_abbrev = False
         # -q / -v work after the command too; SUPPRESS keeps the global value when absent
