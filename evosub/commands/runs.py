@@ -108,7 +108,7 @@ def cmd_evolve(args: argparse.Namespace) -> int:
     progress = None if args.quiet else _progress
     try:
         summary = evolve(experiment, out, workers=args.workers, progress=progress,
-                         force=args.force)
+                         force=args.force, backend=args.backend, address=args.address)
     except KeyboardInterrupt:
         return _interrupted(out)
     _report(summary)
@@ -118,7 +118,8 @@ def cmd_evolve(args: argparse.Namespace) -> int:
 def cmd_resume(args: argparse.Namespace) -> int:
     try:
         summary = resume(args.dir, workers=args.workers, generations=args.generations,
-                         progress=None if args.quiet else _progress)
+                         progress=None if args.quiet else _progress, backend=args.backend,
+                         address=args.address)
     except KeyboardInterrupt:
         return _interrupted(args.dir)
     _report(summary)
@@ -216,6 +217,18 @@ def positive_int(text: str) -> int:
     return value
 
 
+def _add_backend_options(p: argparse.ArgumentParser) -> None:
+    """``--workers``, ``--backend``, ``--address``: where the evaluations run (never what they
+    give: every backend and worker count scores the same)."""
+    p.add_argument("--workers", type=positive_int, default=1,
+                   help="worker processes, or Ray actors with --backend ray (default 1)")
+    p.add_argument("--backend", default="process",
+                   help="process (default: in process, or a pool for --workers > 1) or ray")
+    p.add_argument("--address", default=None,
+                   help="with --backend ray: the cluster to join (auto, or ray://HOST:10001; "
+                   "default: a local Ray started for the run)")
+
+
 def add_commands(sub: Any) -> None:
     """Register ``evolve``, ``resume`` and ``plot`` on the CLI's subparsers."""
     p = sub.add_parser("evolve", help="evolve an experiment's architecture, stage by stage")
@@ -224,8 +237,7 @@ def add_commands(sub: Any) -> None:
     p.add_argument("--seed", type=int, default=None, help="run seed (evolution.seed)")
     p.add_argument("--generations", type=int, default=None, help="generations of every stage")
     p.add_argument("--population", type=int, default=None, help="population size")
-    p.add_argument("--workers", type=positive_int, default=1,
-                   help="worker processes (default 1)")
+    _add_backend_options(p)
     p.add_argument("--stage", default=None, help="stop after this stage")
     p.add_argument("--set", action="append", metavar="KEY.PATH=VALUE",
                    help="change one setting, e.g. evolution.trials=2 (repeatable)")
@@ -236,8 +248,7 @@ def add_commands(sub: Any) -> None:
     p.add_argument("dir", help="run folder")
     p.add_argument("--generations", type=int, default=None,
                    help="new budget of the stage in progress (and later stages)")
-    p.add_argument("--workers", type=positive_int, default=1,
-                   help="worker processes (default 1)")
+    _add_backend_options(p)
     p.set_defaults(func=cmd_resume)
 
     p = sub.add_parser("plot", help="fitness curves of one or more run folders")

@@ -2,9 +2,9 @@
 
 A backend holds one :class:`~evosub.run.evaluate.ChunkEvaluator` per process, configured with
 the stage's :class:`~evosub.run.setup.EvalSetup`; since a chunk's fitness depends on its seeds
-alone, every backend gives the same numbers — which is what lets a Ray backend be a few lines:
-one actor per worker wrapping a ``ChunkEvaluator``, ``configure`` and ``evaluate`` as remote
-calls.
+alone, every backend gives the same numbers — which is what lets the Ray backend
+(:mod:`evosub.adapters.ray_backend`, chosen by name from :data:`BACKENDS`) be a few lines: one
+actor per worker wrapping a ``ChunkEvaluator``.
 """
 
 from __future__ import annotations
@@ -15,6 +15,8 @@ import traceback
 from multiprocessing.connection import Connection
 from typing import Any, Protocol
 
+from evosub.errors import SpecError
+from evosub.registry import Registry, unknown_name_hint
 from evosub.run.evaluate import Chunk, ChunkEvaluator, ChunkResult
 from evosub.run.setup import EvalSetup
 
@@ -177,8 +179,44 @@ class ProcessPoolBackend:
         self._conns, self._procs = [], []
 
 
-def make_backend(workers: int) -> Backend:
-    """In process for one worker, a process pool for more."""
-    return InProcessBackend() if workers <= 1 else ProcessPoolBackend(workers)
+BACKENDS: Registry[Any] = Registry(
+    "backend",
+    {
+        "process": "evosub.run.backends:ProcessPoolBackend",
+        "ray": "evosub.adapters.ray_backend:RayBackend",
+    },
+)
+"""Where ``--backend NAME`` evaluates: ``process`` (in process for one worker, a process pool
+for more) or ``ray`` (Ray actors, on this machine or a cluster: ``evosub[ray]``); found by
+name and imported when first chosen, so naming one never loads another's libraries."""
 
 
+def check_backend(kind: str, address: str | None = None) -> Any:
+    """The backend class ``kind`` names (``None`` for ``process``), checked before a run
+    writes anything.
+
+    Raises:
+        SpecError: an unknown name, a backend whose library is not installed, or an
+            ``address`` given to a backend that takes none (all are command-line input).
+    """
+    if kind not in BACKENDS:
+        raise SpecError("--backend", 0, "",
+                        f"unknown backend {kind!r} ({unknown_name_hint(kind, sorted(BACKENDS))})")
+    if kind == "process":
+        if address is not None:
+            raise SpecError("--address", 0, "", "only --backend ray joins a cluster")
+        return None
+    try:
+        return BACKENDS.resolve(kind)
+    except ImportError as exc:
+        raise SpecError("--backend", 0, "", str(exc)) from None
+
+
+def make_backend(workers: int, kind: str = "process", address: str | None = None) -> Backend:
+    """A backend of ``workers`` workers: ``kind`` names one of :data:`BACKENDS`
+    (:func:`check_backend` says what is wrong with a bad one)."""
+    cls = check_backend(kind, address)
+    if cls is None:
+        return InProcessBackend() if workers <= 1 else ProcessPoolBackend(workers)
+    backend: Backend = cls(workers, address=address)
+    return backend

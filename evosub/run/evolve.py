@@ -29,7 +29,7 @@ from evosub.arbitration import Controller
 from evosub.evolution import aggregate_fitness
 from evosub.genomes import genome_to_dict, save_genome
 from evosub.plots.fitness import fitness_png
-from evosub.run.backends import make_backend
+from evosub.run.backends import check_backend, make_backend
 from evosub.run.checks import check_runnable
 from evosub.run.evaluate import Evaluator
 from evosub.run.folder import RunError, RunFolder
@@ -81,11 +81,14 @@ class Run:
     """One run folder being evolved."""
 
     def __init__(self, experiment: Experiment, folder: RunFolder, workers: int = 1,
-                 progress: Progress | None = None) -> None:
+                 progress: Progress | None = None, backend: str = "process",
+                 address: str | None = None) -> None:
         self.experiment = experiment
         self.spec = experiment.spec
         self.folder = folder
         self.workers = workers
+        self.backend = backend
+        self.address = address
         self.progress = progress
         self.maps = genome_maps(self.spec)
         self.metrics: list[dict[str, Any]] = []
@@ -169,7 +172,7 @@ class Run:
 
     # ------------------------------------------------------------------ loop
     def run(self) -> RunSummary:
-        evaluator = Evaluator(make_backend(self.workers))
+        evaluator = Evaluator(make_backend(self.workers, self.backend, self.address))
         try:
             while self.stage < len(self.spec.stages):
                 self._run_stage(evaluator)
@@ -272,9 +275,12 @@ class Run:
 
 
 def evolve(experiment: Experiment, out: str | Path, workers: int = 1,
-           progress: Progress | None = None, force: bool = False) -> RunSummary:
-    """Evolve ``experiment`` into the run folder ``out`` (which must not hold a run yet)."""
+           progress: Progress | None = None, force: bool = False, backend: str = "process",
+           address: str | None = None) -> RunSummary:
+    """Evolve ``experiment`` into the run folder ``out`` (which must not hold a run yet),
+    on ``workers`` workers of ``backend`` (:data:`~evosub.run.backends.BACKENDS`)."""
     check_runnable(experiment)  # before anything is written
+    check_backend(backend, address)
     folder = RunFolder(out)
     if folder.exists() and not force:
         raise RunError(folder.path, "already holds a run: resume it with `evosub resume "
@@ -284,16 +290,18 @@ def evolve(experiment: Experiment, out: str | Path, workers: int = 1,
     folder.path.mkdir(parents=True, exist_ok=True)
     folder.write_spec(dump(portable(experiment)))
     with _log_to(folder):
-        return Run(experiment, folder, workers, progress).run()
+        return Run(experiment, folder, workers, progress, backend, address).run()
 
 
 def resume(out: str | Path, workers: int = 1, generations: int | None = None,
-           progress: Progress | None = None) -> RunSummary:
+           progress: Progress | None = None, backend: str = "process",
+           address: str | None = None) -> RunSummary:
     """Continue the run in ``out`` from its newest good checkpoint.
 
     ``generations`` sets the budget of the stage in progress and of the stages after it; stages
     already finished keep theirs. The updated budget is written back to ``spec.yaml``.
     """
+    check_backend(backend, address)
     folder = RunFolder(out)
     experiment = load_run_experiment(folder)
     ckpt_stage = int(folder.load_checkpoint().meta.get("stage", 0))
@@ -305,7 +313,7 @@ def resume(out: str | Path, workers: int = 1, generations: int | None = None,
         experiment = replace(experiment, spec=replace(spec, stages=stages, evolution=evolution))
         folder.write_spec(dump(experiment.spec))
     with _log_to(folder):
-        run = Run(experiment, folder, workers, progress)
+        run = Run(experiment, folder, workers, progress, backend, address)
         run.restore()
         return run.run()
 
