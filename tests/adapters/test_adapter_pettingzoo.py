@@ -1,0 +1,67 @@
+"""The robots of a scene as a PettingZoo ParallelEnv: PettingZoo's API test, each agent
+scored alone, and an agent that dies leaves while the others go on."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from pettingzoo.test import parallel_api_test
+
+from evosub.adapters.pettingzoo_env import PAIR, EvosubParallelEnv
+from evosub.spec.scenes import load_scene
+from evosub.worlds.tasks import PhiTask
+
+
+@pytest.mark.parametrize("engine", ["kinematic", "pybullet"])
+def test_the_pair_passes_pettingzoo_s_parallel_api_test(engine):
+    env = EvosubParallelEnv(engine=engine, steps=60)
+    try:
+        assert env.possible_agents == ["robot_0", "robot_1"]
+        parallel_api_test(env, num_cycles=70)
+    finally:
+        env.close()
+
+
+def test_each_agent_is_rewarded_for_its_own_robot_and_a_dead_one_leaves():
+    env = EvosubParallelEnv(steps=100, render_mode="rgb_array")
+    try:
+        obs, infos = env.reset(seed=4)
+        assert set(obs) == {"robot_0", "robot_1"} and not np.array_equal(
+            obs["robot_0"], obs["robot_1"])
+        phi = PhiTask(life=100)
+        phi.reset(2)
+        ended = {}
+        for t in range(100):
+            actions = {"robot_0": np.array([1.0, 1.0]), "robot_1": np.array([0.0, 0.0])}
+            live = list(env.agents)
+            obs, rewards, terminations, truncations, infos = env.step(actions)
+            events = {k: v[0] for k, v in env.world.events().items()}
+            readings = {k: v[0] for k, v in env.world.observations().items()}
+            before = phi.fitness().copy()
+            phi.step(readings, {}, events)
+            for agent in live:  # the agent's reward is Φ of its own robot, nobody else's
+                r = int(agent[-1])
+                assert rewards[agent] == pytest.approx(phi.fitness()[r] - before[r], abs=1e-12)
+                if terminations[agent] or truncations[agent]:
+                    ended[agent] = (t, terminations[agent])
+            if not env.agents:
+                break
+        frame = env.render()
+    finally:
+        env.close()
+    # robot 0 drives flat out and empties its battery; robot 1 stands still, outlives it
+    # and is truncated at the life limit
+    assert ended["robot_0"][1] and ended["robot_0"][0] < 99
+    assert ended["robot_1"] == (99, False)
+    assert frame.shape[2] == 3
+
+
+def test_any_scene_file_with_robots_is_an_environment():
+    scene, _, _ = load_scene(PAIR)
+    assert len(scene.robots) == 2
+    env = EvosubParallelEnv(scene="recharge", steps=5)
+    try:
+        assert env.possible_agents == ["robot_0"]
+        parallel_api_test(env, num_cycles=6)
+    finally:
+        env.close()
