@@ -19,7 +19,9 @@ controller was designed and evolved at, `episode.control_dt`), and
 publish ``commands["wheels"]`` (left, right in [-1, 1] of the top speed) as
 its wheel command message; ``controller.reset(1)`` on (re)start.
 
-Run it with ``python examples/embed.py``.
+Run it with ``python examples/embed.py [CONTROLLER]``: CONTROLLER is an exported
+``controller.json`` (default: the one above) or a run's ``champion.json``, which carries the
+same controller under ``"controller"``. Channels the toy robot does not have (a camera) read 0.
 """
 
 from __future__ import annotations
@@ -59,13 +61,23 @@ def toy_sensors(x: float, y: float, heading: float, battery: float) -> dict[str,
     }
 
 
-def main(steps: int = 200) -> None:
-    data = json.loads((HERE / "recharge_controller.json").read_text())
-    controller = Controller.from_dict(data)
+def read_controller(path: Path) -> Controller:
+    """An exported controller, or the one a run's champion.json carries."""
+    data = json.loads(path.read_text())
+    if data.get("kind") == "evosub.champion":
+        data = data["controller"]
+    return Controller.from_dict(data)
+
+
+def main(path: Path = HERE / "recharge_controller.json", steps: int = 200) -> None:
+    controller = read_controller(path)
     controller.reset(1, [np.random.default_rng(0)])
     x, y, heading, battery, dt = 0.0, 0.0, 0.3, 1.0, 0.5
     for t in range(steps):
-        commands = controller.step(toy_sensors(x, y, heading, battery))
+        sensors = toy_sensors(x, y, heading, battery)
+        for name, width in controller.sensors.items():
+            sensors.setdefault(name, np.zeros((1, width)))
+        commands = controller.step(sensors)
         left, right = commands["wheels"][0] * 0.08  # m/s
         heading += (right - left) / 0.053 * dt
         x = float(np.clip(x + 0.5 * (left + right) * math.cos(heading) * dt, -0.27, 0.27))
@@ -86,4 +98,4 @@ def main(steps: int = 200) -> None:
 
 
 if __name__ == "__main__":
-    main()
+    main(*(Path(a) for a in sys.argv[1:2]))

@@ -83,6 +83,16 @@ def test_embedding_example_runs_with_numpy_alone():
     assert "ran 200 steps with numpy alone: True" in done.stdout
 
 
+def test_embedding_example_takes_a_run_s_champion():
+    champion = ROOT / "docs" / "results" / "r5" / "seed0" / "champion.json"
+    done = subprocess.run(
+        [sys.executable, str(ROOT / "examples" / "embed.py"), str(champion)],
+        capture_output=True, text=True, timeout=120, check=True,
+    )
+    assert "ran 200 steps with numpy alone: True" in done.stdout
+    assert "held by brain" in done.stdout  # the champion's one module, not the default file's
+
+
 def test_shipped_example_controller_is_the_exported_recharge_architecture(tmp_path):
     path = tmp_path / "controller.json"
     assert main(["export", "recharge", "-o", str(path)]) == 0
