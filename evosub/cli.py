@@ -49,6 +49,14 @@ def _demo(args: argparse.Namespace) -> int:
     return 0
 
 
+def _ros2(args: argparse.Namespace) -> int:
+    from evosub.adapters.controllers import load_controller
+    from evosub.adapters.ros2 import run_node
+
+    load_controller(args.controller)  # a bad path is one line before ROS starts
+    return run_node(args.controller, args.ros_args)
+
+
 def _replay(args: argparse.Namespace) -> int:
     from evosub.commands.progress import ProgressDisplay
     from evosub.commands.replay import replay
@@ -200,7 +208,7 @@ def _parser() -> argparse.ArgumentParser:
     add_commands(sub, {
         "evolve": _evolve, "resume": _resume, "plot": _plot, "assess": _assess,
         "study": _study, "validate": _validate, "replay": _replay, "graph": _graph,
-        "pretrain": _pretrain, "export": _export, "demo": _demo,
+        "pretrain": _pretrain, "export": _export, "demo": _demo, "ros2": _ros2,
     })
     for command in sub.choices.values():  # "--generation 2" must not pass for --generations
         command.allow_abbrev = False

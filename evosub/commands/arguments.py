@@ -103,8 +103,7 @@ def add_commands(sub: Any, handlers: Mapping[str, Handler]) -> None:
     p.add_argument("--generations", type=positive_int, default=None,
                    help="generations of every stage")
     p.add_argument("--population", type=positive_int, default=None, help="population size")
-    p.add_argument("--workers", type=positive_int, default=1,
-                   help="worker processes (default 1)")
+    _backend_options(p)
     p.add_argument("--stage", default=None, help="stop after this stage")
     p.add_argument("--set", action="append", metavar="KEY.PATH=VALUE",
                    help="change one setting, e.g. evolution.trials=2 (repeatable)")
@@ -116,8 +115,7 @@ def add_commands(sub: Any, handlers: Mapping[str, Handler]) -> None:
     p.add_argument("dir", help="run folder")
     p.add_argument("--generations", type=positive_int, default=None,
                    help="new budget of the stage in progress (and later stages)")
-    p.add_argument("--workers", type=positive_int, default=1,
-                   help="worker processes (default 1)")
+    _backend_options(p)
     _allow_module(p)
     p.set_defaults(func=handlers["resume"])
 
@@ -213,6 +211,27 @@ def add_commands(sub: Any, handlers: Mapping[str, Handler]) -> None:
     p.add_argument("--seed", type=seed, default=0, help="episode seed (default 0)")
     p.add_argument("--no-gif", action="store_true", help="skip the GIF")
     p.set_defaults(func=handlers["demo"])
+
+    p = sub.add_parser("ros2", help="run an evolved controller as a ROS 2 node (evosub[ros2])",
+                       description="Subscribe to <prefix>/<channel> (std_msgs/Float64MultiArray),"
+                       " step the controller, publish cmd_vel (geometry_msgs/Twist) and "
+                       "<prefix>/wheels; parameters and topics: docs/adapters.md.")
+    p.add_argument("controller", help="a run folder, its champion.json, or a controller.json")
+    p.add_argument("ros_args", nargs=argparse.REMAINDER,
+                   help="--ros-args -p mode:=lockstep -p control_dt:=0.5 -r cmd_vel:=... ")
+    p.set_defaults(func=handlers["ros2"])
+
+
+def _backend_options(p: argparse.ArgumentParser) -> None:
+    """``--workers``, ``--backend``, ``--address``: where the evaluations run (never what they
+    give: every backend and worker count scores the same)."""
+    p.add_argument("--workers", type=positive_int, default=1,
+                   help="worker processes, or Ray actors with --backend ray (default 1)")
+    p.add_argument("--backend", default="process",
+                   help="process (default: in process, or a pool for --workers > 1) or ray")
+    p.add_argument("--address", default=None,
+                   help="with --backend ray: the cluster to join (auto, or ray://HOST:10001; "
+                   "default: a local Ray started for the run)")
 
 
 def _allow_module(p: argparse.ArgumentParser) -> None:

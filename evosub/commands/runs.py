@@ -58,7 +58,7 @@ def cmd_evolve(args: argparse.Namespace) -> int:
     out = args.out or str(Path("runs") / experiment.spec.name)
     try:
         summary = evolve(experiment, out, workers=args.workers, progress=display(args).evolution,
-                         force=args.force)
+                         force=args.force, backend=args.backend, address=args.address)
     except KeyboardInterrupt:
         return _interrupted(out)
     _report(summary)
@@ -99,7 +99,8 @@ def _evolve_sweep(args: argparse.Namespace) -> int:
 def cmd_resume(args: argparse.Namespace) -> int:
     try:
         summary = resume(args.dir, workers=args.workers, generations=args.generations,
-                         progress=display(args).evolution)
+                         progress=display(args).evolution, backend=args.backend,
+                         address=args.address)
     except KeyboardInterrupt:
         return _interrupted(args.dir)
     _report(summary)

@@ -1,4 +1,5 @@
-"""R7 (DESIGN §5): the generality paper's coverage study, at its full budget.
+"""R7 (docs/architecture.md, "Reference experiments"):
+the generality paper's coverage study, at its full budget.
 
 Slow: run by ``make reference``, never by ``make test``. ``evosub study
 experiments/coverage_study.yaml`` — 8 runs trained in one environment each, 3 trained in all
