@@ -127,7 +127,9 @@ def test_every_module_imports_first_in_a_fresh_interpreter():
         """
         import os, sys, importlib
         # third-party libraries load once, in the parent; each child imports evosub afresh
-        for lib in ("numpy", "yaml", "networkx", "matplotlib.pyplot", "imageio.v3", "pybullet"):
+        for lib in ("numpy", "yaml", "networkx", "matplotlib.pyplot", "imageio.v3", "pybullet",
+                    "gymnasium", "pettingzoo", "py_trees", "rclpy", "geometry_msgs.msg",
+                    "std_msgs.msg", "ray"):  # the adapters' libraries too: seconds each
             importlib.import_module(lib)
         failed = []
         for name in sys.argv[1:]:
