@@ -54,6 +54,11 @@ METRICS_COLUMNS = (
 )
 OPTIONAL_COLUMNS = ("validation", "transfer_gap")
 """Written when the rows have them (``evolution.validation``)."""
+_CHAMPION_FIELDS: dict[str, type | tuple[type, ...]] = {
+    "experiment": str, "stage": str, "fitness": (int, float), "stage_index": int,
+    "generations": int, "genome": dict, "controller": dict,
+}
+_KIND_NAMES = {str: "a string", (int, float): "a number", int: "an integer", dict: "a mapping"}
 FINISHED = "finished.json"
 FINISHED_KIND = "evosub.finished"
 _CKPT = re.compile(r"^ckpt-(\d{6,})\.json$")
@@ -187,10 +192,13 @@ class RunFolder:
     def read_metrics(self) -> list[dict[str, Any]]:
         path = self.path / "metrics.csv"
         try:
-            with path.open(newline="") as f:
+            with path.open(newline="", encoding="utf-8") as f:
                 rows = list(csv.DictReader(f))
         except OSError as exc:
             raise RunError(path, f"cannot read metrics ({exc.strerror})") from None
+        except (UnicodeDecodeError, csv.Error) as exc:
+            raise RunError(path, f"not an evosub metrics file ({exc}; expected the UTF-8 CSV "
+                                 "evosub evolve writes)") from None
         out = []
         for row in rows:
             try:
@@ -200,7 +208,8 @@ class RunFolder:
                     **{k: float(row[k]) for k in OPTIONAL_COLUMNS if row.get(k)},
                 })
             except (KeyError, ValueError, TypeError):
-                raise RunError(path, "not an evosub metrics file (bad row or header)") from None
+                raise RunError(path, "not an evosub metrics file (bad row or header; expected "
+                                     f"the columns {', '.join(METRICS_COLUMNS)})") from None
         return out
 
     # ---------------------------------------------------------------- checkpoints
@@ -309,8 +318,15 @@ class RunFolder:
                                       "finished yet") from None
         except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
             raise RunError(path, f"unreadable champion ({exc})") from None
+        except RecursionError:
+            raise RunError(path, "nested too deeply: not an evosub champion file") from None
         if not isinstance(data, dict) or data.get("kind") != CHAMPION_KIND:
-            raise RunError(path, "not an evosub champion file")
+            raise RunError(path, "not an evosub champion file (expected the JSON evosub evolve "
+                                 "writes)")
+        for key, kind in _CHAMPION_FIELDS.items():
+            if not isinstance(data.get(key), kind) or isinstance(data.get(key), bool):
+                raise RunError(path, f"{key}: got {data.get(key)!r} (expected "
+                                     f"{_KIND_NAMES[kind]})")
         if data.get("schema_version") != CHAMPION_SCHEMA:
             raise RunError(path, f"unknown champion schema_version {data.get('schema_version')!r}")
         if "sha256" in data:  # champions written before the checksum have none
