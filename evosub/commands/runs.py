@@ -21,6 +21,7 @@ from evosub.errors import SpecError
 from evosub.plots.fitness import fitness_png
 from evosub.plots.graph import graph_png
 from evosub.registry import unknown_name_hint
+from evosub.run.backends import WorkerError
 from evosub.run.champion import load_champion
 from evosub.run.checks import check_runnable
 from evosub.run.evaluate import ChunkEvaluator
@@ -112,6 +113,8 @@ def cmd_evolve(args: argparse.Namespace) -> int:
                          force=args.force)
     except KeyboardInterrupt:
         return _interrupted(out)
+    except WorkerError as exc:
+        return _lost_worker(out, exc)
     _report(summary)
     return 0
 
@@ -122,6 +125,8 @@ def cmd_resume(args: argparse.Namespace) -> int:
                          progress=None if args.quiet else _progress)
     except KeyboardInterrupt:
         return _interrupted(args.dir)
+    except WorkerError as exc:
+        return _lost_worker(args.dir, exc)
     _report(summary)
     return 0
 
@@ -133,6 +138,12 @@ def _interrupted(out: str | Path) -> int:
     where = f"after generation {done}" if done else "before the first generation finished"
     print(f"interrupted {where}; continue with: evosub resume {folder.path}", file=sys.stderr)
     return EXIT_INTERRUPTED
+
+
+def _lost_worker(out: str | Path, exc: WorkerError) -> int:
+    """Workers kept dying: one line, and how to continue from the last checkpoint."""
+    print(f"{out}: {exc}; the run stopped; continue with: evosub resume {out}", file=sys.stderr)
+    return 1
 
 
 def run_replay(args: argparse.Namespace) -> int:

@@ -9,14 +9,18 @@ calls.
 
 from __future__ import annotations
 
+import logging
 import multiprocessing as mp
 import signal
+import time
 import traceback
 from multiprocessing.connection import Connection
 from typing import Any, Protocol
 
 from evosub.run.evaluate import Chunk, ChunkEvaluator, ChunkResult
 from evosub.run.setup import EvalSetup
+
+logger = logging.getLogger("evosub")
 
 
 class Backend(Protocol):
@@ -89,7 +93,28 @@ def _worker_main(conn: Connection) -> None:
 
 
 POLL_SECONDS = 0.1
-"""How often a parent waiting for a worker checks for Ctrl-C."""
+"""How often a parent waiting for a worker checks for Ctrl-C and for a dead or stopped worker."""
+STOPPED_SECONDS = 5.0
+"""A worker stopped (``SIGSTOP``, state ``T``) this long is given up on and replaced."""
+RESTARTS = 3
+"""Replacements per ``map`` call before the run stops: a worker that dies every time is a bug."""
+
+
+class WorkerError(RuntimeError):
+    """The pool lost a worker and could not replace it; the run stops (resume continues it)."""
+
+
+class _LostWorkerError(Exception):
+    """A worker died or stopped answering: replace it and send its chunk again."""
+
+
+def _stopped(pid: int | None) -> bool:
+    """Whether process ``pid`` is stopped (Linux ``/proc``; elsewhere never)."""
+    try:
+        with open(f"/proc/{pid}/stat", encoding="ascii") as f:
+            return f.read().rsplit(")", 1)[1].split()[0] in ("T", "t")
+    except (OSError, IndexError):
+        return False
 
 
 class ProcessPoolBackend:
@@ -102,49 +127,111 @@ class ProcessPoolBackend:
         if workers < 1:
             raise ValueError(f"workers must be >= 1, got {workers}")
         self.workers = int(workers)
-        ctx = mp.get_context(start_method)
+        self._ctx = mp.get_context(start_method)
+        self._setup: EvalSetup | None = None
         self._conns: list[Connection] = []
         self._procs: list[Any] = []
         for _ in range(self.workers):
-            parent, child = ctx.Pipe()
-            proc = ctx.Process(  # type: ignore[attr-defined]
-                target=_worker_main, args=(child,), daemon=True
-            )
-            proc.start()
-            child.close()
-            self._conns.append(parent)
+            conn, proc = self._start()
+            self._conns.append(conn)
             self._procs.append(proc)
 
+    def _start(self) -> tuple[Connection, Any]:
+        parent, child = self._ctx.Pipe()
+        proc = self._ctx.Process(  # type: ignore[attr-defined]
+            target=_worker_main, args=(child,), daemon=True
+        )
+        proc.start()
+        child.close()
+        return parent, proc
+
+    def _replace(self, k: int) -> None:
+        """Kill worker ``k`` (dead, or stopped) and start a new one, configured as before."""
+        proc = self._procs[k]
+        if proc.is_alive():
+            proc.kill()
+        proc.join(timeout=5)
+        self._conns[k].close()
+        self._conns[k], self._procs[k] = self._start()
+        if self._setup is not None:
+            try:
+                self._send(k, ("setup", self._setup))
+                self._receive(k)
+            except _LostWorkerError as lost:
+                raise WorkerError(f"evaluation {lost} as soon as it was started") from None
+
+    def _send(self, k: int, message: tuple[str, Any]) -> None:
+        try:
+            self._conns[k].send(message)
+        except (OSError, BrokenPipeError):
+            code = self._procs[k].exitcode
+            raise _LostWorkerError(f"worker {k} died (exit code {code})") from None
+
     def _receive(self, k: int) -> Any:
-        conn = self._conns[k]
+        conn, proc = self._conns[k], self._procs[k]
+        stopped_since: float | None = None
         try:
             # Wait in Python, not in one blocking read: Ctrl-C may be delivered to any of this
             # process's threads (numpy's BLAS pool has several), and a main thread blocked in
             # read() would only see it when the worker answered — minutes into a long chunk.
+            # Each wait also looks at the worker: dead, or stopped for STOPPED_SECONDS, it is lost.
             while not conn.poll(POLL_SECONDS):
-                pass
+                if not proc.is_alive():
+                    raise EOFError
+                if _stopped(proc.pid):
+                    stopped_since = stopped_since or time.monotonic()
+                    if time.monotonic() - stopped_since > STOPPED_SECONDS:
+                        raise _LostWorkerError(f"worker {k} (pid {proc.pid}) stopped answering "
+                                               f"(stopped for {STOPPED_SECONDS:g} s)")
+                else:
+                    stopped_since = None
             status, payload = conn.recv()
         except (EOFError, OSError):
-            code = self._procs[k].exitcode
-            raise RuntimeError(f"evaluation worker {k} died (exit code {code})") from None
+            raise _LostWorkerError(f"worker {k} died (exit code {proc.exitcode})") from None
         if status != "ok":
             raise RuntimeError(f"evaluation worker {k} failed:\n{payload}")
         return payload
 
     def configure(self, setup: EvalSetup) -> None:
-        for conn in self._conns:
-            conn.send(("setup", setup))
+        self._setup = setup
         for k in range(self.workers):
-            self._receive(k)
+            try:
+                self._send(k, ("setup", setup))
+                self._receive(k)
+            except _LostWorkerError as lost:
+                logger.warning("evaluation %s: replacing it", lost)
+                self._replace(k)
 
     def map(self, chunks: list[Chunk]) -> list[ChunkResult]:
+        """Evaluate ``chunks``; a worker that dies or stops is replaced and its chunk sent
+        again — a chunk's result depends on its seeds alone, so nothing changes."""
         results: list[ChunkResult] = []
+        restarts = 0
         try:
             for start in range(0, len(chunks), self.workers):
                 group = chunks[start : start + self.workers]
-                for k, chunk in enumerate(group):
-                    self._conns[k].send(("eval", chunk))
-                results += [self._receive(k) for k in range(len(group))]
+                pending = dict(enumerate(group))
+                for k, chunk in pending.items():
+                    try:
+                        self._send(k, ("eval", chunk))
+                    except _LostWorkerError:
+                        pass  # found again when its answer is awaited
+                done: dict[int, ChunkResult] = {}
+                while pending:
+                    k = min(pending)
+                    try:
+                        done[k] = self._receive(k)
+                        del pending[k]
+                    except _LostWorkerError as lost:
+                        restarts += 1
+                        if restarts > RESTARTS:
+                            raise WorkerError(f"evaluation {lost}, and {RESTARTS} replacements "
+                                              "were lost too") from None
+                        logger.warning("evaluation %s: replacing it and evaluating its chunk "
+                                       "again", lost)
+                        self._replace(k)
+                        self._send(k, ("eval", pending[k]))
+                results += [done[k] for k in range(len(group))]
         except KeyboardInterrupt:
             self._stop_now()  # the chunks in flight are not wanted: do not wait for them
             raise

@@ -12,7 +12,8 @@ The variants are a pure function of the shipped files, so a sample of them is de
 from __future__ import annotations
 
 import copy
-from collections.abc import Iterator
+import functools
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -35,8 +36,12 @@ class Variant:
 
     source: Path
     change: str
-    data: bytes
+    make: Callable[[], bytes]  # rendered only when a test uses the variant: listing is cheap
     must_refuse: bool
+
+    @property
+    def data(self) -> bytes:
+        return self.make()
 
     @property
     def id(self) -> str:
@@ -99,33 +104,38 @@ def variants(path: Path) -> list[Variant]:
     tree = yaml.safe_load(raw)
     out: list[Variant] = []
 
-    def add(change: str, data: bytes, must_refuse: bool) -> None:
-        out.append(Variant(path, change, data, must_refuse))
+    def add(change: str, data: Callable[[], bytes] | bytes, must_refuse: bool) -> None:
+        make = data if callable(data) else (lambda: data)
+        out.append(Variant(path, change, make, must_refuse))
+
+    def edited(key_path: tuple, value: Any) -> Callable[[], bytes]:
+        return lambda: _dump(_set(tree, key_path, value))
 
     for key_path, value in _paths(tree):
         where = ".".join(map(str, key_path))
         if key_path[-1] == "description":
             continue
         if isinstance(key_path[-1], str):
-            add(f"drop {where}", _dump(_set(tree, key_path, _DROP)), False)
+            add(f"drop {where}", edited(key_path, _DROP), False)
         if isinstance(value, dict):
-            add(f"unknown key in {where}", _dump(_set(tree, key_path, {**value, "zq_unknown": 1})),
-                True)
-            add(f"list for mapping {where}", _dump(_set(tree, key_path, [1, 2])), True)
+            # a mapping of channel names to widths may declare one nobody reads
+            add(f"unknown key in {where}", edited(key_path, {**value, "zq_unknown": 1}),
+                key_path[-1] != "channel_widths")
+            add(f"list for mapping {where}", edited(key_path, [1, 2]), True)
         elif isinstance(value, list):
-            add(f"mapping for list {where}", _dump(_set(tree, key_path, {"a": 1})), False)
-            add(f"text for list {where}", _dump(_set(tree, key_path, "zq text")), False)
+            add(f"mapping for list {where}", edited(key_path, {"a": 1}), False)
+            add(f"text for list {where}", edited(key_path, "zq text"), False)
         elif isinstance(value, bool):
-            add(f"number for bool {where}", _dump(_set(tree, key_path, 7)), True)
+            add(f"number for bool {where}", edited(key_path, 7), True)
         elif isinstance(value, int | float):
             for text, refuse in NUMBERS:
-                add(f"{text} at {where}", _dump(_set(tree, key_path, _Raw(text))), refuse)
-            add(f"text for number {where}", _dump(_set(tree, key_path, "lots")), True)
-            add(f"mapping for number {where}", _dump(_set(tree, key_path, {"a": 1})), True)
-            add(f"tag at {where}", _dump(_set(tree, key_path, _Raw(TAGS[len(out) % 4]))), True)
+                add(f"{text} at {where}", edited(key_path, _Raw(text)), refuse)
+            add(f"text for number {where}", edited(key_path, "lots"), True)
+            add(f"mapping for number {where}", edited(key_path, {"a": 1}), True)
+            add(f"tag at {where}", edited(key_path, _Raw(TAGS[len(out) % 4])), True)
         elif isinstance(value, str):
-            add(f"mapping for text {where}", _dump(_set(tree, key_path, {"a": 1})), False)
-            add(f"tag at {where}", _dump(_set(tree, key_path, _Raw(TAGS[len(out) % 4]))), True)
+            add(f"mapping for text {where}", edited(key_path, {"a": 1}), False)
+            add(f"tag at {where}", edited(key_path, _Raw(TAGS[len(out) % 4])), True)
     add("unknown top-level key", raw + b"\nzq_unknown: 1\n", True)
     for tag in TAGS:
         add(f"top-level {tag}", raw + f"\nzq_tagged: {tag}\n".encode(), True)
@@ -140,5 +150,6 @@ def variants(path: Path) -> list[Variant]:
     return out
 
 
-def all_variants() -> list[Variant]:
-    return [v for path in SHIPPED for v in variants(path)]
+@functools.cache
+def all_variants() -> tuple[Variant, ...]:
+    return tuple(v for path in SHIPPED for v in variants(path))
