@@ -73,6 +73,7 @@ def _constructor() -> yaml.constructor.SafeConstructor:
 
 def compose(text: str, file: str) -> yaml.Node | None:
     """Parse YAML text into a node tree; syntax errors become :class:`SpecError`."""
+    _check_brackets(text, file)
     try:
         node = yaml.compose(text, Loader=Loader)
     except yaml.MarkedYAMLError as exc:
@@ -87,6 +88,30 @@ def compose(text: str, file: str) -> yaml.Node | None:
     if node is not None:
         _check_depth(node, file)
     return node
+
+
+def _check_brackets(text: str, file: str) -> None:
+    """Refuse ``[[[[…`` thousands deep before PyYAML's composer, which takes a minute on it."""
+    depth, quote, line = 0, "", 1
+    for i, char in enumerate(text):
+        if char == "\n":
+            line += 1
+            if quote != '"':
+                quote = ""
+        elif quote:
+            if char == quote:
+                quote = ""
+        elif char in "'\"":
+            quote = char
+        elif char == "#" and (i == 0 or text[i - 1] in " \t\n"):
+            quote = "\n"  # a comment runs to the end of the line
+        elif char in "[{":
+            depth += 1
+            if depth > MAX_DEPTH:
+                raise SpecError(file, line, "", f"nested too deeply (expected at most "
+                                                f"{MAX_DEPTH} levels)")
+        elif char in "]}":
+            depth = max(depth - 1, 0)
 
 
 def _check_depth(root: yaml.Node, file: str) -> None:
