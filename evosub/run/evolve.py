@@ -322,8 +322,8 @@ def _resume(folder: RunFolder, experiment: Experiment, workers: int, generations
     if folder.finished and generations is None:
         raise RunError(folder.path, "already finished: nothing to resume (give a larger "
                                     "--generations to continue it)")
+    ckpt_stage = int(folder.load_checkpoint().meta.get("stage", 0))  # a bad one: stop here
     folder.unmark_finished()
-    ckpt_stage = int(folder.load_checkpoint().meta.get("stage", 0))
     if generations is not None:
         spec = experiment.spec
         stages = tuple(replace(s, generations=generations) if i >= ckpt_stage else s

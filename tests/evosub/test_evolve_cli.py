@@ -105,11 +105,12 @@ def test_every_checkpoint_damaged_is_a_one_line_error(tmp_path, capsys):
     data = json.loads(path.read_text())
     data["meta"]["generation_typo"] = 1  # valid JSON, wrong checksum
     path.write_text(json.dumps(data))
-    assert main(["resume", str(out)]) == 2
+    assert main(["resume", str(out), "--generations", "2"]) == 2  # a finished run, continued
     err = capsys.readouterr().err.strip().splitlines()
     assert err[-1].startswith(f"{out / 'checkpoints'}: no usable checkpoint: ckpt-000001: "
                               "checksum mismatch")
     assert not any("Traceback" in line for line in err)
+    assert (out / "finished.json").exists()  # the failed resume left the run as it was
 
 
 def test_replay_graph_and_plot_of_run_folders(tmp_path, four, capsys):
