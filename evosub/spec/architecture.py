@@ -220,7 +220,7 @@ def build_controller(
                 module.generator.import_state(
                     {k: np.asarray(v, dtype=float) for k, v in module_spec.pretrained.items()}
                 )
-            except (KeyError, ValueError, NotImplementedError) as exc:
+            except (KeyError, ValueError, TypeError, NotImplementedError) as exc:
                 message = f"cannot load this state: {exc}"
                 raise source.error((*where, "pretrained"), message) from None
         modules.append(module)

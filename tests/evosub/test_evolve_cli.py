@@ -170,7 +170,8 @@ def test_bad_input_is_one_line_and_exit_status_two(tmp_path, capsys):
     assert main(["evolve", "recharge", "--out", str(tmp_path / "d"),
                  "--set", "evolution.population=0"]) == 2
     assert _error_line(capsys) == (
-        "--set evolution.population=0: evolution.population: got 0 (expected >= 1)")
+        "--set evolution.population=0: evolution.population: got 0 (expected an integer "
+        "from 1 to 10000000)")
 
     assert main(["evolve", "recharge", "--out", str(tmp_path / "e"),
                  "--set", "stages.0.modules=[wander, nope]"]) == 2
