@@ -107,11 +107,12 @@ def test_every_checkpoint_damaged_is_a_one_line_error(tmp_path, capsys):
     data = json.loads(path.read_text())
     data["meta"]["generation_typo"] = 1  # valid JSON, wrong checksum
     path.write_text(json.dumps(data))
-    assert main(["resume", str(out)]) == 2
+    assert main(["resume", str(out), "--generations", "2"]) == 2  # a finished run, continued
     err = capsys.readouterr().err.strip().splitlines()
     assert err[-1].startswith(f"{out / 'checkpoints'}: no usable checkpoint: ckpt-000001: "
                               "checksum mismatch")
     assert not any("Traceback" in line for line in err)
+    assert (out / "finished.json").exists()  # the failed resume left the run as it was
 
 
 def test_replay_graph_and_plot_of_run_folders(tmp_path, four, capsys):
@@ -171,7 +172,8 @@ def test_bad_input_is_one_line_and_exit_status_two(tmp_path, capsys):
     assert main(["evolve", "recharge", "--out", str(tmp_path / "d"),
                  "--set", "evolution.population=0"]) == 2
     assert _error_line(capsys) == (
-        "--set evolution.population=0: evolution.population: got 0 (expected >= 1)")
+        "--set evolution.population=0: evolution.population: got 0 (expected an integer "
+        "from 1 to 10000000)")
 
     assert main(["evolve", "recharge", "--out", str(tmp_path / "e"),
                  "--set", "stages.0.modules=[wander, nope]"]) == 2
