@@ -191,7 +191,7 @@ def held_out_report(study: Study, out: Path, runs: list[StudyRun],
     for row in table:
         pct = [100 * float(row[k]) for k in ("study_mean", "held_out_mean", "held_out_worst")]
         lines.append(f"| {row['run']} | {pct[0]:.0f} | {pct[1]:.0f} | {pct[2]:.0f} | "
-                     f"{100 * float(row['gap']):+.0f} |")
+                     f"{round(100 * float(row['gap'])):+d} |")  # +0, never -0
     return [write_text(out / "held_out.csv", buf.getvalue()),
             write_text(out / "held_out.md", "\n".join(lines) + "\n"),
             worlds_png(out / "held_out.png", scenes, [p.stem for p in files],
