@@ -21,7 +21,7 @@ import os
 from typing import Any
 
 from evosub.adapters.extras import missing_extra
-from evosub.run.evaluate import Chunk, ChunkEvaluator, ChunkResult
+from evosub.run.evaluate import Chunk, ChunkEvaluator, ChunkResult, Tick
 from evosub.run.setup import EvalSetup
 
 try:
@@ -78,11 +78,19 @@ class RayBackend:
         self._stop_actors()
         self.actors = [self._remote.remote(setup) for _ in range(self.workers)]
 
-    def map(self, chunks: list[Chunk]) -> list[ChunkResult]:
+    def map(self, chunks: list[Chunk], tick: Tick | None = None) -> list[ChunkResult]:
+        """Evaluate ``chunks`` on the actors; ``tick`` sees the episodes done as each chunk
+        comes back (the actors do not report inside one)."""
         if not self.actors:
             raise RuntimeError("configure() the backend before map()")
         refs = [self.actors[k % self.workers].evaluate.remote(c) for k, c in enumerate(chunks)]
         try:
+            if tick is not None:
+                pending, done = list(refs), 0
+                while pending:
+                    ready, pending = ray.wait(pending, num_returns=1)
+                    done += sum(r.fitness.size for r in ray.get(ready))
+                    tick(done)
             results: list[ChunkResult] = ray.get(refs)
         except RayError as exc:
             raise RuntimeError(f"ray evaluation failed after {self.retries} retries: "

@@ -8,7 +8,9 @@ Tolerances, and why (measured on every shipped scene, 48 random poses each):
   cylinder ray test (GJK) makes cylinders up to ~1 mm fatter at grazing incidence, so
   a grazing ray may hit in one engine and miss in the other. In every scene at least
   90 % of IR readings agree to 1e-6 and 95 % to 0.005, the mean difference is below
-  0.002; scenes of walls alone agree to 1e-9 everywhere. (Poses keep 2 cm from movable
+  0.002; an arena's closed outline alone (no corner a ray can graze) agrees to 1e-9
+  everywhere — wall segments inside it have free ends, box corners like any box's. (Poses keep
+  2 cm from movable
   objects: pybullet hits a 25 mm object up to 1 mm off its rim, which can turn a miss
   into a reading.) The largest difference depends on the response: with the linear
   formula none exceeds 0.1 (4.5 mm of the 45 mm range); the calibrated Khepera's table
@@ -81,7 +83,7 @@ def test_readings_at_fixed_poses(name, response):
             poses[..., 1:] = 0.0
         a, b = place_pybullet(ref, poses), place_kinematic(kin, poses)
     ir = np.abs(a["ir"] - b["ir"])
-    if not (scene.obstacles or scene.objects):
+    if not (scene.obstacles or scene.objects or scene.arena.walls):
         assert ir.max() < 1e-9
     assert (ir < 1e-6).mean() >= 0.9 and (ir < 0.005).mean() >= 0.95, ir.mean()
     assert ir.max() < (0.1 if response == "linear" else 0.3) and ir.mean() < 0.002, (
