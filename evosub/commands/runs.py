@@ -23,7 +23,6 @@ from evosub.commands.sweep import is_sweep, parse_seeds, plot_sweep, sweep, swee
 from evosub.errors import SpecError
 from evosub.plots.fitness import fitness_png
 from evosub.plots.graph import graph_png
-from evosub.registry import unknown_name_hint
 from evosub.run.backends import WorkerError
 from evosub.run.champion import load_champion
 from evosub.run.evaluate import ChunkEvaluator
