@@ -187,7 +187,8 @@ def _study(args: argparse.Namespace) -> int:
     out = args.out or f"runs/{study.spec.name}"
     say = (lambda _: None) if args.quiet else (lambda m: print(m, file=sys.stderr, flush=True))
     written = run_study(study, out, prepare_experiment, workers=args.workers,
-                        report_only=args.report, say=say)
+                        report_only=args.report, say=say, backend=args.backend,
+                        address=args.address)
     for f in written:
         print(f"  wrote {f}")
     return 0

@@ -144,7 +144,7 @@ def add_commands(sub: Any, handlers: Mapping[str, Handler]) -> None:
     p = sub.add_parser("study", help="train in each world and in all of them; test everywhere")
     p.add_argument("file", help="a study file (experiments/coverage_study.yaml)")
     p.add_argument("--out", help="the study's folder (default runs/<study name>)")
-    p.add_argument("--workers", type=positive_int, default=1, help="worker processes per run")
+    _backend_options(p)
     p.add_argument("--report", action="store_true",
                    help="only test the champions so far and write the table and figures")
     _allow_module(p)

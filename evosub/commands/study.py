@@ -30,6 +30,7 @@ import numpy as np
 from evosub.errors import SpecError
 from evosub.files import write_text
 from evosub.plots.study import curves_png, matrix_png, worlds_png
+from evosub.run.backends import check_backend
 from evosub.run.champion import RunChampion, load_champion
 from evosub.run.evolve import evolve, resume
 from evosub.run.folder import RunFolder
@@ -59,17 +60,20 @@ def _done(folder: Path) -> int:
 
 
 def advance(run: StudyRun, study: Study, prepare: Prepare, target: int, workers: int,
-            say: Say) -> None:
-    """Evolve (or resume) ``run`` up to ``target`` generations."""
+            say: Say, backend: str = "process", address: str | None = None) -> None:
+    """Evolve (or resume) ``run`` up to ``target`` generations, on ``workers`` of
+    ``backend`` (:data:`~evosub.run.backends.BACKENDS`)."""
     done = _done(run.folder)
     if done >= target:
         return
     say(f"{run.label}: generations {done} -> {target}")
     if done == 0:
         experiment = prepare(str(study.experiment_path()), list(run.sets), generations=target)
-        evolve(experiment, run.folder, workers=workers, force=True)
+        evolve(experiment, run.folder, workers=workers, force=True, backend=backend,
+               address=address)
     else:
-        resume(run.folder, workers=workers, generations=target)
+        resume(run.folder, workers=workers, generations=target, backend=backend,
+               address=address)
 
 
 def play_champion(champion: RunChampion, scene: SceneSpec, engine: str
@@ -221,9 +225,12 @@ def _markdown(rows: list[dict[str, object]], labels: list[str], engines: tuple[s
 
 
 def run_study(study: Study, out: str | Path, prepare: Prepare, workers: int = 1,
-              report_only: bool = False, say: Say = print) -> list[Path]:
+              report_only: bool = False, say: Say = print, backend: str = "process",
+              address: str | None = None) -> list[Path]:
     """Run (or continue) the study into ``out`` round by round, reporting after each round;
-    with ``report_only`` just test the champions so far."""
+    with ``report_only`` just test the champions so far. Every run evaluates on ``workers``
+    of ``backend`` (checked before anything is written)."""
+    check_backend(backend, address)
     out = Path(out)
     base = prepare(str(study.experiment_path()), list(study.spec.sets))
     scenes = study_scenes(study, base)
@@ -239,7 +246,7 @@ def run_study(study: Study, out: str | Path, prepare: Prepare, workers: int = 1,
     for k in range(1, rounds + 1):
         target = math.ceil(budget * k / rounds)
         for run in runs:
-            advance(run, study, prepare, target, workers, say)
+            advance(run, study, prepare, target, workers, say, backend, address)
         # the slow test engines only once every run has its whole budget
         written = report(study, out, runs, scenes, engines if k == rounds else engines[:1], say)
         say(f"round {k}/{rounds}: every run at {target} generation(s); report in {out}")

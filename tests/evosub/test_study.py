@@ -125,6 +125,16 @@ def test_a_bad_study_file_is_one_line_naming_its_line(
     assert not (tmp_path / "o").exists()
 
 
+def test_an_unknown_backend_is_one_line_before_any_run(tmp_path: Path) -> None:
+    result = _cli("study", str(EXPERIMENTS / "coverage_study.yaml"), "--out",
+                  str(tmp_path / "o"), "--backend", "rya")
+    assert result.returncode == 2, result.stderr
+    assert result.stderr.count("\n") == 1 and "Traceback" not in result.stderr
+    assert result.stderr.startswith("--backend: unknown backend 'rya'"), result.stderr
+    assert "did you mean 'ray'" in result.stderr
+    assert not (tmp_path / "o").exists()
+
+
 def test_the_shipped_study_validates() -> None:
     result = _cli("validate", str(EXPERIMENTS / "coverage_study.yaml"))
     assert result.returncode == 0 and result.stdout.strip() == "ok (study)"
