@@ -82,6 +82,10 @@ class PlasticGenerator(Generator):
         rates: Learning rates indexed by the 2-bit rate gene.
         noise_levels: Noise half-widths indexed by the 2-bit noise gene.
         initial_weights: Range of the random strengths at reset (hebb).
+        gain: Slope of every neuron's sigmoid, ``y = σ(gain · A)`` (default 1). With strengths
+            in [0, 1] and one hidden neuron, a motor neuron's input in open space is at most 1,
+            so at gain 1 a wheel never turns faster than 0.46 of full speed; the chapter's robot
+            ran its corridor at the Khepera's speed (see ``docs/results/README.md``, R3).
         reset_on: When strengths and previous outputs re-initialise (default every episode).
         gene_order: ``"synapse"`` (each synapse's genes together, as on the evolution-and-learning
         chapter's
@@ -100,6 +104,7 @@ class PlasticGenerator(Generator):
         rates: Sequence[float] = (0.0, 0.3, 0.7, 1.0),
         noise_levels: Sequence[float] = (0.0, 0.337, 0.667, 1.0),
         initial_weights: Sequence[float] = (0.0, 0.1),
+        gain: float = 1.0,
         reset_on: Literal["episode", "epoch"] = "episode",
         gene_order: Literal["synapse", "field"] = "synapse",
         channel_widths: Mapping[str, int] | None = None,
@@ -120,6 +125,9 @@ class PlasticGenerator(Generator):
         self.rates = np.asarray(rates, dtype=float)
         self.noise_levels = np.asarray(noise_levels, dtype=float)
         self.initial_weights = (float(initial_weights[0]), float(initial_weights[1]))
+        if not gain > 0:
+            raise ValueError(f"gain must be > 0, got {gain}")
+        self.gain = float(gain)
         self.reset_on = check_reset_on(reset_on, "PlasticGenerator")
         self.gene_order = gene_order
         self.n_post = self.n_hidden + 2
@@ -225,8 +233,8 @@ class PlasticGenerator(Generator):
     # ------------------------------------------------------------------ step
     def _activate(self, d: np.ndarray, m: np.ndarray) -> np.ndarray:
         if not self.two_component:
-            return sigmoid(d)
-        return sigmoid(0.5 * d * (1.0 + np.exp(np.minimum(2.0 * d * m, 50.0))))
+            return sigmoid(self.gain * d)
+        return sigmoid(self.gain * 0.5 * d * (1.0 + np.exp(np.minimum(2.0 * d * m, 50.0))))
 
     def __call__(self, inputs: Mapping[str, np.ndarray], control: np.ndarray) -> GeneratorOutput:
         """Propagate hidden then motors, then let the synapses change."""

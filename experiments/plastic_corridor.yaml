@@ -37,6 +37,17 @@ architecture:
             # Genes synapse by synapse, as on the seed's chromosome: mode (1
             # bit), sign (1), rule (2), rate (2) — 27 × 6 = 162 bits.
             gene_order: synapse
+            # The slope of every neuron's sigmoid, y = σ(2·A). The chapter gives the activation's
+            # range ("an output between 0 and 1", "transformed in the range ± 0.5" for the
+            # motor) but not its slope. At slope 1, strengths in [0, 1] and a mid-lane robot
+            # that senses nothing, a motor neuron's input is at most the hidden neuron's
+            # output (≤ 1), so no wheel can turn faster than σ(1) → 0.46 of full speed; the
+            # champions crawled (Φ 0.13, backwards). At slope 3 the wheels reverse at full
+            # speed within one action, and the champion rocked 2 cm to and fro against a wall
+            # (Φ 0.49: Φ counts |wheel speed|, and the model's wheels reach any speed at
+            # once). At 2 the champions drive forward round the corridor at about 0.7 of full
+            # speed (docs/results/README.md, R3). Chosen: 2.
+            gain: 2
             reset_on: episode
 task:
   # Φ = V (1 − √Δv)(1 − i) per action, normalised by the 80 actions.

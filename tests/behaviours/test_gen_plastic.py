@@ -158,3 +158,25 @@ def test_strengths_reborn_per_episode_or_kept_per_epoch():
         assert np.array_equal(gen.weights, learned) == kept
         gen.reset(2, [np.random.default_rng(2), np.random.default_rng(3)], scope="epoch")
         assert gen.weights.max() <= 0.1
+
+
+@pytest.mark.parametrize("gain", [1.0, 2.0, 3.0])
+def test_gain_is_the_sigmoid_slope_and_sets_the_top_wheel_speed(gain):
+    """One driving synapse at full strength from a fully active input: the wheel turns at
+    2σ(gain) − 1 = tanh(gain / 2) of full speed — 0.46 at slope 1, the cap R3's docs explain."""
+    gen = PlasticGenerator(n_hidden=0, synapse="genetic", gain=gain)
+    g = np.zeros((1, gen.n_params)).reshape(1, 16, 3)  # mode, sign, strength per synapse
+    g[0, 0] = [0, 1, 1.0]  # left motor, IR 0: driving, excitatory, strength 1
+    g[0, 8] = [0, 0, 1.0]  # right motor, IR 0: driving, inhibitory, strength 1
+    gen.set_params(g.reshape(1, -1))
+    gen.reset(1)
+    ir = np.zeros((1, 8))
+    ir[0, 0] = 1.0
+    wheels = gen({"ir": ir}, np.ones(1, bool)).commands["wheels"][0]
+    assert wheels == pytest.approx([np.tanh(gain / 2), -np.tanh(gain / 2)], abs=1e-12)
+
+
+@pytest.mark.parametrize("gain", [0.0, -1.0, float("nan")])
+def test_gain_must_be_positive(gain):
+    with pytest.raises(ValueError, match="gain"):
+        PlasticGenerator(gain=gain)
