@@ -27,6 +27,7 @@ import numpy as np
 import pytest
 from script_loader import load_script
 
+from evosub.commands.assess import assess_run
 from evosub.commands.runs import prepare_experiment
 from evosub.run.champion import load_champion
 from evosub.run.evaluate import ChunkEvaluator
@@ -69,13 +70,21 @@ def _run(experiment_name: str, seed: int, generations: int | None) -> tuple[list
 
 
 def test_r3_plastic_network_reaches_the_seeds_corridor_fitness():
-    bests = []
+    bests, coverage = [], []
     for seed in (0, 1, 2):
         rows, _ = _run("plastic_corridor", seed, None)
         bests.append(max(r["best"] for r in rows))
+        # The behaviour, not only Φ: a champion that rocks to and fro against a wall scores
+        # 0.4 and visits 2–3 of the corridor's cells (docs/results/README.md, R3).
+        behaviour = assess_run(ROOT / f"plastic_corridor-seed{seed}").behaviour
+        assert behaviour is not None
+        coverage.append(float(np.mean(behaviour.cells / behaviour.cells_total)))
+        print(f"  champion on 20 fresh pybullet episodes: coverage {coverage[-1]:.2f}, "
+              f"winding {np.mean(np.abs(behaviour.winding)):.2f} turns")
     print(f"\nR3: best ever {np.mean(bests):.3f} ± {np.std(bests):.3f} "
           "(the evolution-and-learning chapter: 0.23 ± 0.09)")
     assert min(bests) >= 0.14
+    assert min(coverage) >= 0.2  # it travels the corridor (a rocker covers 0.03–0.10)
 
 
 def test_r5_ctrnn_on_a_line_remembers_the_reward():
