@@ -112,7 +112,7 @@ class PlasticGenerator(Generator):
             raise ValueError("rates and noise_levels need 4 values (2-bit genes)")
         widths = {**STANDARD_WIDTHS, **(channel_widths or {})}
         self.inputs = tuple(inputs)
-        self.n_in = sum(spec_width(s, widths) for s in self.inputs)
+        self.n_in = self._input_width(widths)
         self.n_hidden = int(n_hidden)
         self.synapse = synapse
         self.two_component = bool(two_component)
@@ -138,6 +138,15 @@ class PlasticGenerator(Generator):
         self.effective = np.zeros((0, self.n_syn))
         self.outputs = np.zeros((0, self.n_post))
         self._fresh = np.zeros(0, dtype=bool)
+
+    # ------------------------------------------------------------------ inputs
+    def _input_width(self, widths: Mapping[str, int]) -> int:
+        """Presynaptic units fed by the world (a subclass may add its own, e.g. a bias)."""
+        return sum(spec_width(s, widths) for s in self.inputs)
+
+    def _input_matrix(self, inputs: Mapping[str, np.ndarray], p: int) -> np.ndarray:
+        """``(P, n_in)`` the activity of those units this step."""
+        return np.asarray(gather(inputs, self.inputs, p), dtype=float)
 
     # ------------------------------------------------------------------ genes
     def _fields(self) -> list[GeneBlock]:
@@ -231,7 +240,7 @@ class PlasticGenerator(Generator):
     def __call__(self, inputs: Mapping[str, np.ndarray], control: np.ndarray) -> GeneratorOutput:
         """Propagate hidden then motors, then let the synapses change."""
         p = control.shape[0]
-        x_in = np.asarray(gather(inputs, self.inputs, p), dtype=float)
+        x_in = self._input_matrix(inputs, p)
         w = self.weights
         if self.synapse != "hebb":
             w = np.broadcast_to(self.strength, (p, self.n_syn))

@@ -19,6 +19,7 @@ from evosub.behaviours.gen_motion import (
     StraightGenerator,
 )
 from evosub.behaviours.gen_plastic import PlasticGenerator
+from evosub.behaviours.gen_recurrent import RecurrentPerceptron
 from evosub.behaviours.generators import (
     ConstantGenerator,
     FreezeGenerator,
@@ -36,6 +37,7 @@ STOCK_GENERATORS: Registry[type[Generator]] = Registry(
         "ctrnn": CTRNNGenerator,
         "esp": ESPGenerator,
         "plastic": PlasticGenerator,
+        "recurrent_perceptron": RecurrentPerceptron,
         "straight": StraightGenerator,
         "adaptive_wander": AdaptiveWanderGenerator,
         "light_follower": LightFollowerGenerator,

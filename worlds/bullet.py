@@ -205,7 +205,8 @@ class BulletWorld(SceneWorld):
     def events(self) -> dict[str, np.ndarray]:
         """Per-step facts a fitness needs, each ``(batch, robots)``.
 
-        ``collision``: the body touches anything; ``zone``: the index (in
+        ``collision``: the body touches anything; ``contact``: it touches another robot
+        (centres within the sum of radii + 1 mm, :mod:`evosub.worlds.contact`); ``zone``: the index (in
         ``zones.names``) of the first enabled zone under the centre, −1 for
         none; ``on_charger``, ``on_reward``, ``in_poison``; ``battery_empty``;
         ``wheels``: the commands actually applied, ``(batch, robots, 2)``.
@@ -281,7 +282,8 @@ class BulletWorld(SceneWorld):
         battery = self._battery[..., None].copy()
         self._obs = {"ir": ir, "light": light, "floor": floor, "battery": battery}
         if uids is not None and self._grippers:
-            self._obs.update(self._gripper_readings(uids[:, :, -1]))
+            last = np.array([layout.n_rays - 1 for layout in self._layouts])
+            self._obs.update(self._gripper_readings(uids[:, np.arange(self.n_robots), last]))
         if uids is not None and "camera" in self.channels:
             self._obs["camera"] = self._camera(frac, uids)
         return dict(self._obs)

@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 
 from evosub.robots.model import RobotModel
+from evosub.worlds.contact import robot_contact
 from evosub.worlds.engines import interface
 from evosub.worlds.protocol import Seed
 from evosub.worlds.scene import SceneSpec
@@ -37,6 +38,7 @@ class SceneWorld:
         self.n_robots = len(self.models)
         self.channels, self.actuators = interface(scene)
         self.model = self.models[0]
+        self._radii = np.array([m.radius for m in self.models])
         self.zones = ZoneTable.from_specs(scene.zones)
         shape = (batch, self.n_robots)
         self._battery: np.ndarray = np.ones(shape)
@@ -102,9 +104,14 @@ class SceneWorld:
         return wheels
 
     def _zone_events(self) -> dict[str, Any]:
-        """The events of every scene: contact, zones, battery, the wheel commands applied."""
+        """The events of every scene: contact, zones, battery, the wheel commands applied.
+
+        ``contact`` (this robot touches another robot) comes from the poses alone
+        (:func:`evosub.worlds.contact.robot_contact`), the same rule in both engines.
+        """
         return {
             "collision": self._collision.copy(),
+            "contact": robot_contact(self._xy(), self._radii),
             "zone": self.zones.first(self._inside),
             "on_charger": self.zones.of_kind(self._inside, "charger"),
             "on_reward": self.zones.of_kind(self._inside, "reward"),

@@ -72,6 +72,11 @@ class RayLayout:
         )
 
     @property
+    def n_rays(self) -> int:
+        """Rays this robot casts (the barrier beam, with a gripper, is the last)."""
+        return int(self.buffer.shape[2])
+
+    @property
     def lights(self) -> slice:
         return slice(self.n_ir, self.n_ir + self.n_lights)
 
@@ -172,9 +177,13 @@ def cast(
 
     Returns hit fractions ``(P, R, rays)``, the hit bodies' uids ``(P, R,
     rays)`` (only if ``want_uids``: the camera and the barrier need them) and
-    whether each robot touches anything ``(P, R)``.
+    whether each robot touches anything ``(P, R)``. Robots with fewer rays than
+    the most (a predator's camera, a prey without one) are padded with misses
+    (fraction 1, uid −1) after their own rays, which every reader indexes by its
+    own layout.
     """
     fractions, uids, contacts = [], [], []
+    width = max(b.shape[2] for b in buffers)
     for i, client in enumerate(clients):
         cid = client.cid
         row_f, row_u, row_c = [], [], []
@@ -183,9 +192,10 @@ def cast(
             hits = pb.rayTestBatch(
                 buf[0], buf[1], collisionFilterMask=masks[k], physicsClientId=cid
             )
-            row_f.append([h[2] for h in hits])
+            pad = width - len(hits)
+            row_f.append([h[2] for h in hits] + [1.0] * pad)
             if want_uids:
-                row_u.append([h[0] for h in hits])
+                row_u.append([h[0] for h in hits] + [-1] * pad)
             row_c.append(len(pb.getContactPoints(bodyA=body.uid, physicsClientId=cid)) > 0)
         fractions.append(row_f)
         uids.append(row_u)

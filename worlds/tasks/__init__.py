@@ -24,6 +24,7 @@ from evosub.worlds.tasks.phi import (
     PhiTask,
     phi_ceiling_without_recharge,
 )
+from evosub.worlds.tasks.pursuit import PursuitTask
 from evosub.worlds.tasks.reward import RewardEndTask, RewardTimeTask
 
 __all__ = [
@@ -35,6 +36,7 @@ __all__ = [
     "CoverageTask",
     "ObjectLedger",
     "PhiTask",
+    "PursuitTask",
     "RewardEndTask",
     "RewardTimeTask",
     "SinglePoleTask",
@@ -57,6 +59,7 @@ TASKS: Registry[type[Task]] = Registry(
         "reward_end": RewardEndTask,
         "single_pole": SinglePoleTask,
         "double_pole": BalanceTask,
+        "pursuit": PursuitTask,
     },
     base=Task,
 )

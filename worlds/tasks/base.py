@@ -39,12 +39,20 @@ class Task:
             a task scored in an experiment's scene.
         signals: ``{actuator: parameter}``: world actuators driven by a controller signal
             whose name is the task parameter ``parameter`` (the cart's ``force``).
+        per_robot: Whether :meth:`fitness` scores every robot of the world, ``(P, robots)``,
+            rather than the one controlled robot, ``(P,)``: several populations meeting in one
+            episode each take their own column (the pursuit's predator and prey).
+        multi_robot: Whether :meth:`step` is given every robot's observations, commands and
+            events with the robot axis kept, ``(P, robots, width)`` / ``(P, robots)``, rather
+            than robot 0's: a task about how robots meet needs them all.
     """
 
     needs_objects: ClassVar[bool] = False
     needs_poses: ClassVar[bool] = False
     world: ClassVar[str | None] = None
     signals: ClassVar[Mapping[str, str]] = {}
+    per_robot: ClassVar[bool] = False
+    multi_robot: ClassVar[bool] = False
     life: int = 200
 
     def __post_init__(self) -> None:
