@@ -27,9 +27,10 @@ def place_kinematic(world: KinematicWorld, poses: np.ndarray) -> dict[str, np.nd
 
 def free_poses(
     scene: SceneSpec, objects: np.ndarray, batch: int, rng: np.random.Generator,
-    clearance: float = 0.002,
+    clearance: float = 0.002, others: np.ndarray | None = None,
 ) -> np.ndarray:
-    """``(batch, 1, 3)`` poses of robot 0 clear of walls, obstacles and each entry's objects."""
+    """``(batch, 1, 3)`` poses of robot 0 clear of walls, obstacles and each entry's objects
+    (and of ``others (batch, M, 2)``, the other robots' centres, by 2 cm)."""
     radius = scene.robots[0].model.radius  # type: ignore[union-attr]
     points = np.array([p for seg in scene.arena.segments() for p in seg])
     lo, hi = points.min(0), points.max(0)
@@ -40,6 +41,10 @@ def free_poses(
             continue
         near = objects[len(out), :, :2] - xy
         if len(near) and (np.hypot(near[:, 0], near[:, 1]) < radius + 0.02).any():
+            continue
+        if others is not None and (
+            np.hypot(*(others[len(out)] - xy).T) < 2 * radius + 0.02
+        ).any():
             continue
         out.append((*xy, rng.uniform(-np.pi, np.pi)))
     return np.array(out)[:, None, :]

@@ -78,18 +78,28 @@ def test_readings_at_fixed_poses(name, response):
         ref.reset(list(range(BATCH)))
         kin.reset(list(range(BATCH)))
         np.testing.assert_array_equal(kin.object_positions(), ref.object_positions())
-        poses = free_poses(scene, kin.object_positions(), BATCH, rng)
+        np.testing.assert_array_equal(kin.poses(), ref.poses())
+        poses = free_poses(scene, kin.object_positions(), BATCH, rng,
+                           others=kin.poses()[:, 1:, :2])
         if scene.robots[0].constraint == "line":
             poses[..., 1:] = 0.0
+        poses = np.concatenate([poses, kin.poses()[:, 1:]], axis=1)  # the others stay put
         a, b = place_pybullet(ref, poses), place_kinematic(kin, poses)
     ir = np.abs(a["ir"] - b["ir"])
-    if not (scene.obstacles or scene.objects or scene.arena.walls):
+    if not (scene.obstacles or scene.objects or scene.arena.walls or len(scene.robots) > 1):
         assert ir.max() < 1e-9
     assert (ir < 1e-6).mean() >= 0.9 and (ir < 0.005).mean() >= 0.95, ir.mean()
     assert ir.max() < (0.1 if response == "linear" else 0.3) and ir.mean() < 0.002, (
         ir.max(), ir.mean())
     for key in a:
-        if key != "ir":
+        if key == "camera" and len(scene.robots) > 1:
+            # another robot is a cylinder: a pixel grazing its rim may hit it in one engine
+            # only (pybullet's cylinders are up to ~1 mm fatter at grazing incidence, as for IR)
+            cam = scene.robots[0].camera
+            pixel = 1 / (cam.pixels // cam.sectors)
+            diff = np.abs(b[key] - a[key])
+            assert diff.max() <= pixel + 1e-9 and (diff < 1e-9).mean() > 0.95, diff.max()
+        elif key != "ir":
             np.testing.assert_allclose(b[key], a[key], atol=1e-9, rtol=0, err_msg=key)
 
 
