@@ -205,10 +205,10 @@ class BulletWorld(SceneWorld):
     def events(self) -> dict[str, np.ndarray]:
         """Per-step facts a fitness needs, each ``(batch, robots)``.
 
-        ``collision``: the body touches anything; ``contact``: it touches another robot
-        (centres within the sum of radii + 1 mm, :mod:`evosub.worlds.contact`); ``zone``: the index (in
-        ``zones.names``) of the first enabled zone under the centre, −1 for
-        none; ``on_charger``, ``on_reward``, ``in_poison``; ``battery_empty``;
+        ``collision``: the body touches anything; ``contact``: it touches another
+        robot (centres within the sum of radii + 1 mm, :mod:`evosub.worlds.contact`);
+        ``zone``: the index (in ``zones.names``) of the first enabled zone under the
+        centre, −1 for none; ``on_charger``, ``on_reward``, ``in_poison``; ``battery_empty``;
         ``wheels``: the commands actually applied, ``(batch, robots, 2)``.
         With a gripper: ``holding`` (index of the object held, −1 none),
         ``grasped`` and ``released`` (this step).

@@ -4,6 +4,8 @@ the warning when the caller's control period is not the one the controller evolv
 from __future__ import annotations
 
 import logging
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -58,3 +60,26 @@ def test_a_bad_file_is_one_line_naming_it(tmp_path, text):
         load_controller(bad)
     assert str(info.value).startswith(f"{bad}: not a")
     assert "\n" not in str(info.value)
+
+
+TOP_LEVEL = """
+import sys, time
+start = time.perf_counter()
+import evosub
+took = time.perf_counter() - start
+heavy = sorted(m for m in ("pybullet", "numba", "matplotlib", "yaml", "ray", "rclpy", "numpy")
+               if m in sys.modules)
+assert not heavy, heavy
+assert "load_controller" in dir(evosub)
+from evosub.adapters.controllers import load_controller
+assert evosub.load_controller is load_controller
+assert "pybullet" not in sys.modules and "numba" not in sys.modules
+print(took)
+"""
+
+
+def test_load_controller_is_at_the_top_level_and_import_evosub_stays_light():
+    res = subprocess.run([sys.executable, "-c", TOP_LEVEL], capture_output=True, text=True,
+                         timeout=120)
+    assert res.returncode == 0, res.stderr
+    assert float(res.stdout) < 1.0  # nothing but the package's own __init__ (measured 50-80 ms)
