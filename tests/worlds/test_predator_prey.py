@@ -128,3 +128,39 @@ def test_contact_rule_is_symmetric_and_ignores_a_robot_alone():
     radii = np.array([0.0275, 0.0275, 0.0275])
     np.testing.assert_array_equal(robot_contact(xy, radii), [[True, True, False]])
     assert not robot_contact(xy[:, :1], radii[:1]).any()
+
+
+EXPERIMENT = """name: pp
+world: {scene}
+episode: {{engine: kinematic, steps: 500, control_dt: 0.1}}
+architecture:
+  modules:
+    - name: predator
+      type: module
+      activation: {{inputs: [], recurrent: false, params: [10.0], evolve: false}}
+      config:
+        generator:
+          class: recurrent_perceptron
+          config:
+            inputs: [camera, ir]
+            channel_widths: {{camera: 5}}
+            invert: [camera]
+            synapses: {synapses}
+task: {{name: pursuit}}
+evolution: {{population: 4, generations: 1, genome: {{encoding: binary, bits: 8}}}}
+"""
+
+
+def test_the_predators_network_validates_against_the_scene_and_a_bad_condition_is_one_line(
+    tmp_path,
+):
+    scene = load_scene("predator_prey")[2].file
+    for synapses, code in (("hebb", 0), ("plastic", 2)):
+        path = tmp_path / f"{synapses}.yaml"
+        path.write_text(EXPERIMENT.format(scene=scene, synapses=synapses))
+        res = subprocess.run([sys.executable, "-m", "evosub.cli", "validate", str(path)],
+                             capture_output=True, text=True, timeout=120)
+        assert res.returncode == code, res.stdout + res.stderr
+    lines = (res.stdout + res.stderr).strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"{path}:9: architecture.modules[0].config")
+    assert "synapses must be one of genetic, noise, hebb" in lines[0]
