@@ -15,6 +15,7 @@ from evosub.behaviours import WANDER, Generator, Module, PerceptronGenerator
 from evosub.behaviours.gen_ctrnn import CTRNNGenerator
 from evosub.behaviours.gen_esp import ESPGenerator
 from evosub.behaviours.gen_plastic import PlasticGenerator
+from evosub.behaviours.gen_recurrent import RecurrentPerceptron
 from evosub.behaviours.genes import (
     check_gene_spec,
     gene_ranges,
@@ -38,6 +39,10 @@ FACTORIES: dict[str, Callable[[], Generator]] = {
     "plastic_genetic": lambda: PlasticGenerator(synapse="genetic", gene_order="field"),
     "perceptron": lambda: PerceptronGenerator(transfer="linear", recurrent=True,
                                               weight_range=(-1, 1)),
+    "recurrent_hebb": lambda: RecurrentPerceptron(inputs=["ir", "floor"], synapses="hebb",
+                                                  invert=["floor"]),
+    "recurrent_noise": lambda: RecurrentPerceptron(synapses="noise"),
+    "recurrent_genetic": lambda: RecurrentPerceptron(inputs=["ir[0:6]"], bias=False),
 }
 
 
@@ -106,8 +111,8 @@ def architecture(gens: dict[str, Generator], rng: np.random.Generator) -> Contro
     mods: list[Module] = []
     for k, (name, gen) in enumerate(gens.items()):
         gen.set_params(sample(gen, rng, 1)[0])
-        # active while ir[k]² > 1/3: about 40 % of the steps, each module its own sensor
-        mods.append(Module(generator=gen, name=name, activation_inputs=[f"ir[{k}]"],
+        # active while ir[k]² > 1/3: about 40 % of the steps, each module its own sensor (mod 8)
+        mods.append(Module(generator=gen, name=name, activation_inputs=[f"ir[{k % 8}]"],
                            activation_params=[6.0, 0.0, -2.0]))
     mods.append(WANDER(activation_params=np.r_[np.zeros(8), 0.0, 3.0]))
     links = [(a, "wander") for a in gens] + [(a, b) for a in gens for b in gens if a < b]
