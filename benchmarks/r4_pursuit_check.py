@@ -15,6 +15,20 @@ its IR sees (a Braitenberg avoider, which also shies from the predator at 3 cm).
 tournament is ``predator_prey`` with its random start orientations and the ``pursuit`` task
 (500 steps of 0.1 s, ended at contact); the same seeds on both engines. It prints, per engine
 and prey, the time to contact (mean, median, in steps) and the share of tournaments caught.
+
+Measured (17 Dec 2026, 20 tournaments, seeds ``SeedSequence([4000, k])``)::
+
+    | engine | prey | mean TtC (steps) | median | caught |
+    |---|---|---|---|---|
+    | kinematic | still | 40.5 | 38 | 20/20 |
+    | kinematic | wandering | 109.0 | 38 | 17/20 |
+    | pybullet | still | 40.5 | 38 | 20/20 |
+    | pybullet | wandering | 85.8 | 38 | 18/20 |
+
+The still prey is caught in the same step by both engines in every tournament; the wandering
+one mostly within a few steps of it (it runs into the predator's view or into a corner), but
+three (kinematic) or two (pybullet) tournaments of 20 end without contact, which carries the
+mean. (18 cm between the bodies at 8 cm/s is 23 steps; the rest is turning to find the prey.)
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """R4's world pays what the chapter's predators learn: a hand-set predator that steers at the
 darkest part of its view catches a still prey quickly and a wandering prey less quickly
-(benchmarks/r4_pursuit_check.py; its full table, both engines, is in the R4 notes)."""
+(benchmarks/r4_pursuit_check.py, whose docstring has the full table on both engines)."""
 
 from __future__ import annotations
 

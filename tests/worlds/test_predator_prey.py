@@ -164,3 +164,20 @@ def test_the_predators_network_validates_against_the_scene_and_a_bad_condition_i
     lines = (res.stdout + res.stderr).strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith(f"{path}:9: architecture.modules[0].config")
     assert "synapses must be one of genetic, noise, hebb" in lines[0]
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_each_robot_is_a_solid_the_others_ir_sees(scene, engine):
+    """The prey faces the predator 15 mm away, half its 3 cm IR range: its two front sensors
+    read about 0.5 (the linear response at the nearest of their rays), the rear ones nothing."""
+    gap = 0.015
+    with ENGINES[engine](scene, 1) as world:
+        world.reset([0])
+        ir = PLACE[engine](world, np.array([[[0.0, 0.0, 0.0], [-2 * R - gap, 0.0, 0.0]]]))["ir"]
+    prey = ir[0, 1]
+    assert prey[2] == pytest.approx(prey[3], abs=1e-4)  # pybullet: its cylinder ray test (GJK)
+    assert 0.45 <= prey[2] <= 0.5 + 1e-9
+    np.testing.assert_array_equal(prey[[0, 5, 6, 7]], 0.0)
+    predator = ir[0, 0]
+    np.testing.assert_array_equal(predator[[2, 3]], 0.0)  # the prey is behind the predator
+    assert predator[6] > 0.3 and predator[7] > 0.3
