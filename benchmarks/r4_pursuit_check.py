@@ -25,10 +25,12 @@ Measured (17 Dec 2026, 20 tournaments, seeds ``SeedSequence([4000, k])``)::
     | pybullet | still | 40.5 | 38 | 20/20 |
     | pybullet | wandering | 85.8 | 38 | 18/20 |
 
-The still prey is caught in the same step by both engines in every tournament; the wandering
-one mostly within a few steps of it (it runs into the predator's view or into a corner), but
-three (kinematic) or two (pybullet) tournaments of 20 end without contact, which carries the
-mean. (18 cm between the bodies at 8 cm/s is 23 steps; the rest is turning to find the prey.)
+The still prey is caught at the same step by both engines in every tournament (18 cm between
+the bodies at 8 cm/s is 23 steps; the rest is turning to find the prey). The wandering prey is
+often caught about as soon — it runs into the predator's view or gets stuck in a corner — but
+escapes for the whole tournament three times in 20 in the kinematic engine and twice in
+pybullet, which carries the mean; per tournament the two engines differ by 0–2 steps except in
+one, where pybullet's prey is caught at step 41 and the kinematic one never.
 """
 
 from __future__ import annotations
