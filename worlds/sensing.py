@@ -192,8 +192,11 @@ def cast(
             hits = pb.rayTestBatch(
                 buf[0], buf[1], collisionFilterMask=masks[k], physicsClientId=cid
             )
+            fracs = [h[2] for h in hits]
             pad = width - len(hits)
-            row_f.append([h[2] for h in hits] + [1.0] * pad)
+            if pad:
+                fracs += [1.0] * pad
+            row_f.append(fracs)
             if want_uids:
                 row_u.append([h[0] for h in hits] + [-1] * pad)
             row_c.append(len(pb.getContactPoints(bodyA=body.uid, physicsClientId=cid)) > 0)
