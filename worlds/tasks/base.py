@@ -2,7 +2,8 @@
 
 A task sees, after every control step, the observation ``(P, width)`` per channel, the commands
 ``(P, width)`` per actuator, the world's events ``(P,)`` (``(P, 2)`` for ``wheels``), and — if it
-asks for them (``needs_objects``) — the object positions ``(P, K, 3)``. It uses numpy only, so the
+asks for them (``needs_objects``) — the object positions ``(P, K, 3)``; a ``multi_robot`` task sees
+every robot, the robot axis kept. It uses numpy only, so the
 same fitness can score episodes from another engine or from a real robot's log.
 
 A task's parameters are its dataclass fields (``life`` excepted: the episode's length, set by the
