@@ -21,7 +21,7 @@ import os
 from typing import Any
 
 from evosub.adapters.extras import missing_extra
-from evosub.run.evaluate import Chunk, ChunkEvaluator, ChunkResult, Tick
+from evosub.run.evaluate import Chunk, ChunkEvaluator, ChunkResult, Tick, evaluator_for
 from evosub.run.setup import EvalSetup
 
 try:
@@ -38,7 +38,7 @@ class _Worker:
     """One Ray actor: a :class:`ChunkEvaluator` for the stage's setup."""
 
     def __init__(self, setup: EvalSetup) -> None:
-        self.evaluator = ChunkEvaluator(setup)
+        self.evaluator = evaluator_for(setup)
 
     def pid(self) -> int:
         return os.getpid()

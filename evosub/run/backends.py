@@ -19,7 +19,7 @@ from typing import Any, Protocol
 
 from evosub.errors import SpecError
 from evosub.registry import Registry, unknown_name_hint
-from evosub.run.evaluate import Chunk, ChunkEvaluator, ChunkResult, Tick
+from evosub.run.evaluate import Chunk, ChunkEvaluator, ChunkResult, Tick, evaluator_for
 from evosub.run.setup import EvalSetup
 
 logger = logging.getLogger("evosub")
@@ -50,7 +50,7 @@ class InProcessBackend:
 
     def configure(self, setup: EvalSetup) -> None:
         self.close()
-        self._evaluator = ChunkEvaluator(setup)
+        self._evaluator = evaluator_for(setup)
 
     def map(self, chunks: list[Chunk], tick: Tick | None = None) -> list[ChunkResult]:
         if self._evaluator is None:
@@ -90,7 +90,7 @@ def _worker_main(conn: Connection) -> None:
                 if kind == "setup":
                     if evaluator is not None:
                         evaluator.close()
-                    evaluator = ChunkEvaluator(payload)
+                    evaluator = evaluator_for(payload)
                     conn.send(("ok", None))
                 elif kind == "eval" and evaluator is not None:
                     conn.send(("ok", evaluator.evaluate(payload)))

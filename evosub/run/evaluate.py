@@ -212,6 +212,14 @@ class ChunkEvaluator:
         return ChunkResult(np.concatenate(parts, axis=1), tuple(errors))
 
 
+def evaluator_for(setup: Any) -> Any:
+    """The evaluator a backend builds in each process for ``setup``: the one the setup asks
+    for (``setup.make_evaluator()``: co-evolution's meetings, :mod:`evosub.run.meetings`), or a
+    :class:`ChunkEvaluator`."""
+    make = getattr(setup, "make_evaluator", None)
+    return ChunkEvaluator(setup) if make is None else make()
+
+
 def _offset(tick: Tick, base: int) -> Tick:
     """``tick`` for one world of a chunk: the episodes of the worlds before it come first."""
     return lambda done: tick(base + done)

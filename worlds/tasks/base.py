@@ -39,12 +39,18 @@ class Task:
             a task scored in an experiment's scene.
         signals: ``{actuator: parameter}``: world actuators driven by a controller signal
             whose name is the task parameter ``parameter`` (the cart's ``force``).
+        per_robot: ``fitness()`` is ``(P, n_robots)``, one column per robot of the same
+            episode (co-evolution's roles: :mod:`evosub.worlds.meeting`); otherwise ``(P,)``.
+        multi_robot: ``step`` and ``see_poses`` get every robot's arrays, the robot axis
+            kept (``(P, robots, width)``, events ``(P, robots)``), not robot 0's view.
     """
 
     needs_objects: ClassVar[bool] = False
     needs_poses: ClassVar[bool] = False
     world: ClassVar[str | None] = None
     signals: ClassVar[Mapping[str, str]] = {}
+    per_robot: ClassVar[bool] = False
+    multi_robot: ClassVar[bool] = False
     life: int = 200
 
     def __post_init__(self) -> None:
