@@ -172,6 +172,12 @@ def _plot(args: argparse.Namespace) -> int:
     return cmd_plot(args)
 
 
+def _ciao(args: argparse.Namespace) -> int:
+    from evosub.commands.coevo import cmd_ciao
+
+    return cmd_ciao(args)
+
+
 def _assess(args: argparse.Namespace) -> int:
     from evosub.commands.assess import cmd_assess
 
@@ -210,6 +216,7 @@ def _parser() -> argparse.ArgumentParser:
         "evolve": _evolve, "resume": _resume, "plot": _plot, "assess": _assess,
         "study": _study, "validate": _validate, "replay": _replay, "graph": _graph,
         "pretrain": _pretrain, "export": _export, "demo": _demo, "ros2": _ros2,
+        "ciao": _ciao,
     })
     for command in sub.choices.values():  # "--generation 2" must not pass for --generations
         command.allow_abbrev = False

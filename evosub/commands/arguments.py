@@ -141,6 +141,20 @@ def add_commands(sub: Any, handlers: Mapping[str, Handler]) -> None:
     _allow_module(p)
     p.set_defaults(func=handlers["assess"])
 
+    p = sub.add_parser("ciao", help="a co-evolution run's master tournament (every "
+                       "generation's champion against every other-role champion) and its "
+                       "relative-performance index")
+    p.add_argument("dir", help="run folder of a roles experiment")
+    p.add_argument("--trials", type=positive_int, default=1,
+                   help="tournaments per pair of champions (default 1)")
+    p.add_argument("--every", type=positive_int, default=1,
+                   help="every n-th generation's champion of each role (default 1: all)")
+    p.add_argument("--engine", default=None, help="engine to play on (default: the run's)")
+    p.add_argument("-o", "--output", default=None, help="PNG (default DIR/ciao.png; the CSV "
+                   "beside it)")
+    _allow_module(p)
+    p.set_defaults(func=handlers["ciao"])
+
     p = sub.add_parser("study", help="train in each world and in all of them; test everywhere")
     p.add_argument("file", help="a study file (experiments/coverage_study.yaml)")
     p.add_argument("--out", help="the study's folder (default runs/<study name>)")

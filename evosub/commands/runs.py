@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from evosub.commands.arguments import REPLAY_ENGINE
+from evosub.commands.coevo import cmd_coevolve, cmd_coresume, is_roles_run
 from evosub.commands.prepare import prepare_experiment
 from evosub.commands.progress import ProgressDisplay
 from evosub.commands.replay import check_epoch, replay
@@ -28,7 +29,8 @@ from evosub.run.champion import load_champion
 from evosub.run.evaluate import ChunkEvaluator
 from evosub.run.evolve import evolve, resume
 from evosub.run.folder import RunFolder
-from evosub.spec.experiment import Experiment
+from evosub.spec.experiment import Experiment, experiment_path
+from evosub.spec.roles import declares_roles
 from evosub.worlds.engines import ENGINES, unknown_engine
 from evosub.worlds.scene import SceneSpec
 
@@ -52,6 +54,12 @@ def _report(summary: Any) -> None:
 
 
 def cmd_evolve(args: argparse.Namespace) -> int:
+    path = experiment_path(args.file)
+    if declares_roles(path):  # several populations: evosub.commands.coevo
+        try:
+            return cmd_coevolve(args, path, display(args))
+        except KeyboardInterrupt:
+            return _interrupted(args.out or "runs")
     if args.seeds is not None:
         return _evolve_sweep(args)
     experiment = prepare_experiment(args.file, args.set, args.seed, args.generations,
@@ -100,6 +108,11 @@ def _evolve_sweep(args: argparse.Namespace) -> int:
 
 
 def cmd_resume(args: argparse.Namespace) -> int:
+    if is_roles_run(args.dir):
+        try:
+            return cmd_coresume(args, display(args))
+        except KeyboardInterrupt:
+            return _interrupted(args.dir)
     try:
         summary = resume(args.dir, workers=args.workers, generations=args.generations,
                          progress=display(args).evolution, backend=args.backend,

@@ -19,6 +19,7 @@ from evosub.robots.model import RobotModel
 from evosub.run.checks import check_runnable
 from evosub.spec.experiment import ExperimentSpec, check_experiment
 from evosub.spec.reader import compose, load, read_text
+from evosub.spec.roles import load_roles_experiment
 from evosub.spec.scenes import load_scene
 from evosub.spec.stock import (
     PACKAGES,
@@ -48,12 +49,19 @@ def _check_study(path: Path) -> None:
         prepare_experiment(experiment, list(run.sets))
 
 
+def _check_roles(path: Path) -> None:
+    experiment = load_roles_experiment(path)
+    for role in experiment.roles.values():
+        check_runnable(role)
+
+
 def _check_robot(path: Path) -> None:
     load(RobotModel, path)
 
 
 # The top-level key that tells a file's kind, and the checker for that kind.
 KINDS: dict[str, tuple[str, Callable[[Path], None]]] = {
+    "roles": ("co-evolution experiment", _check_roles),
     "arena": ("world", _check_scene),
     "architecture": ("experiment", _check_experiment),
     "max_speed": ("robot model", _check_robot),
