@@ -88,10 +88,19 @@ class MeetingScore:
         return np.stack([np.asarray(t.fitness(), dtype=np.float64) for t in self.tasks], axis=1)
 
 
+def _fresh(seed: Seed) -> np.random.SeedSequence:
+    """A seed as a SeedSequence that has spawned nothing yet: ``spawn`` advances a sequence, so
+    a meeting played twice from the same object (a master tournament's, a test's) would
+    otherwise get other streams the second time."""
+    if isinstance(seed, np.random.SeedSequence):
+        return np.random.SeedSequence(seed.entropy, spawn_key=seed.spawn_key,
+                                      pool_size=seed.pool_size)
+    return np.random.SeedSequence(seed)
+
+
 def meeting_streams(seeds: Sequence[Seed], controllers: int) -> tuple[list, list, list]:
     """Per entry: the world's seed, one generator per controller, the schedule's generator."""
-    sequences = [s if isinstance(s, np.random.SeedSequence) else np.random.SeedSequence(s)
-                 for s in seeds]
+    sequences = [_fresh(s) for s in seeds]
     triples = [s.spawn(3) for s in sequences]
     per_controller = [c.spawn(controllers) for _, c, _ in triples]
     rngs = [[np.random.default_rng(kids[k]) for kids in per_controller]

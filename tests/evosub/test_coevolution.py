@@ -1,0 +1,247 @@
+"""Co-evolution (issue 12): meetings of two roles in one world, the hall of fame, resume, the
+relative-performance index, and bad ``roles:`` / ``coevolution:`` input from the real CLI.
+
+The world is the two-Khepera ``pair`` scene; the task is this folder's ``coevo_task:ChaseTask``
+(robot 0 scores by closeness, robot 1 by distance, from the same episode).
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from evosub.evolution.coevolution import HallOfFame, opponents, relative_performance
+from evosub.run.backends import make_backend
+from evosub.run.coevolve import coevolve, play_chunks, resume_coevolution, schedule
+from evosub.run.folder import RunFolder
+from evosub.run.meetings import MeetingChunk, MeetingEvaluator, meeting_setup
+from evosub.spec.roles import load_roles_experiment
+
+ROOT = Path(__file__).resolve().parents[2]
+PAIR = ROOT / "evosub" / "adapters" / "scenes" / "pair.yaml"
+HERE = Path(__file__).resolve().parent
+EVOSUB = [sys.executable, "-m", "evosub.cli"]
+
+BRAIN = """
+      modules:
+        - name: brain
+          type: module
+          activation: {inputs: [], recurrent: false, params: [10.0], evolve: false}
+          config:
+            generator:
+              class: perceptron
+              config: {inputs: [ir], drives: [wheels], weight_range: [-1, 1]}
+"""
+
+
+def chase(steps: int = 12, generations: int = 3, coevolution: str = "{opponents: "
+          "hall_of_fame, n: 2}", roles: str | None = None, top: str = "") -> str:
+    """A roles experiment of two perceptrons in the pair scene (text of the file)."""
+    roles = roles if roles is not None else f"""
+  chaser:
+    robot: 0
+    architecture:{BRAIN}
+  runner:
+    robot: 1
+    architecture:{BRAIN}
+    evolution: {{population: 3}}
+"""
+    return f"""name: chase
+world: {PAIR}
+episode: {{steps: {steps}, engine: kinematic}}
+task: {{name: "coevo_task:ChaseTask"}}
+roles:{roles}coevolution: {coevolution}
+evolution:
+  population: 4
+  generations: {generations}
+  trials: 1
+  seed: 7
+  batch: 64
+  genome: {{encoding: real, generator_range: [-1, 1]}}
+{top}"""
+
+
+@pytest.fixture(autouse=True)
+def allow_test_task(monkeypatch):
+    monkeypatch.setenv("EVOSUB_ALLOW_MODULES", "coevo_task")
+    monkeypatch.syspath_prepend(str(HERE))
+
+
+@pytest.fixture
+def experiment(tmp_path):
+    path = tmp_path / "chase.yaml"
+    path.write_text(chase())
+    return load_roles_experiment(path)
+
+
+def _chunk(setup, n: int, seed: int = 0) -> MeetingChunk:
+    rng = np.random.default_rng(seed)
+    genes = tuple(rng.uniform(-1, 1, (n, r.gmap.layout.size)) for r in setup.roles)
+    seeds = tuple(np.random.SeedSequence([11, k]) for k in range(n))
+    return MeetingChunk(genes, seeds)
+
+
+def test_a_meeting_is_the_same_in_any_batch_and_on_any_number_of_workers(experiment):
+    setup = meeting_setup(experiment, batch=64)
+    chunk = _chunk(setup, 5)
+    whole = MeetingEvaluator(setup).evaluate(chunk)
+    assert not whole.errors and whole.fitness.shape == (5, 2)
+    # zero-sum by construction of the task: both roles scored from the same episode
+    assert np.allclose(whole.fitness.sum(axis=1), 1.0)
+    small = MeetingEvaluator(meeting_setup(experiment, batch=2)).evaluate(chunk)  # 2+2+1 padded
+    assert np.array_equal(small.fitness, whole.fitness)
+    order = [3, 0, 4, 1, 2]
+    shuffled = MeetingChunk(tuple(g[order] for g in chunk.genes),
+                            tuple(chunk.seeds[k] for k in order))
+    again = MeetingEvaluator(setup).evaluate(shuffled)
+    assert np.array_equal(again.fitness, whole.fitness[order])
+    alone = MeetingEvaluator(meeting_setup(experiment, batch=1)).play(
+        [g[2:3] for g in chunk.genes], chunk.seeds[2:3])
+    assert np.array_equal(alone[0], whole.fitness[2])
+    pool = make_backend(2)
+    try:
+        pool.configure(setup)  # type: ignore[arg-type]
+        pooled = play_chunks(pool, chunk)
+    finally:
+        pool.close()
+    assert np.array_equal(pooled, whole.fitness)
+    # the other role's controller matters: a different runner changes the chaser's score
+    other = MeetingChunk((chunk.genes[0], chunk.genes[1][::-1].copy()), chunk.seeds)
+    assert not np.array_equal(MeetingEvaluator(setup).evaluate(other).fitness[:, 0],
+                              whole.fitness[:, 0])
+
+
+def test_the_hall_of_fame_holds_the_last_n_champions_and_fills_the_first_generations():
+    hall = HallOfFame(3, 2)
+    rng = np.random.default_rng(0)
+    population = np.arange(5.0).repeat(2).reshape(5, 2)
+    first = opponents("hall_of_fame", 3, hall, population, rng)  # generation 0: no champion yet
+    assert first.shape == (3, 2) and len({tuple(r) for r in first}) == 3
+    assert all(tuple(r) in {tuple(p) for p in population} for r in first)
+    hall.add(np.array([1.0, 1.0]), 0.5, 0)
+    hall.add(np.array([2.0, 2.0]), 0.6, 1)
+    assert np.array_equal(opponents("hall_of_fame", 3, hall, population, rng)[:, 0], [1, 2, 1])
+    for g in range(2, 6):
+        hall.add(np.full(2, g + 1.0), 0.1 * g, g)
+    assert np.array_equal(hall.members()[:, 0], [4, 5, 6])  # generations 3, 4, 5
+    assert len(hall) == 6  # the whole history stays, for the master tournament
+    values, arrays = hall.state()
+    back = HallOfFame.from_state(values, arrays)
+    assert np.array_equal(back.members(), hall.members()) and back.n == 3
+    assert np.array_equal(back.generations, np.arange(6))
+    with pytest.raises(ValueError):
+        hall.add(np.zeros(2), 0.0, 5)  # generations come in order
+
+
+def test_every_individual_meets_its_opponents_once_per_trial(experiment):
+    pops = [np.zeros((4, 3)), np.ones((3, 5))]
+    halls = [HallOfFame(2, 3), HallOfFame(2, 5)]
+    halls[0].add(np.full(3, 7.0), 0.0, 0)
+    plan = schedule(pops, halls, "hall_of_fame", 2, 2, run_seed=1, generation=1)
+    # role 0: 4 individuals x 2 opponents x 2 trials; role 1: 3 x 2 x 2
+    assert plan.tournaments == (4, 4) and len(plan.chunk.seeds) == 16 + 12
+    assert np.all(plan.chunk.genes[1][plan.rows[0]] == 1.0)  # role 1's random pick, gen 0 alone
+    assert np.all(plan.chunk.genes[0][plan.rows[1]] == 7.0)  # role 0's champion, cycled
+    keys = [tuple(s.entropy if isinstance(s.entropy, list) else [s.entropy])
+            + tuple(s.spawn_key) for s in plan.chunk.seeds]
+    assert len(set(keys)) == len(keys)  # every tournament has its own seed
+
+
+def test_relative_performance_against_a_hand_built_history():
+    predator = np.array([0.5, 0.6, 0.4, 0.5, 0.9])
+    prey = np.array([0.4, 0.6, 0.5, 0.3, 0.1])
+    # wins at generations 0, 3, 4; a loss at 2; a tie at 1: (3 - 1) / 5 generations
+    assert relative_performance(predator, prey) == pytest.approx(40.0)
+    assert relative_performance(prey, predator) == pytest.approx(-40.0)
+    hundred = np.linspace(0.1, 0.9, 100)
+    assert relative_performance(hundred, hundred - 0.01) == 100.0
+    assert relative_performance(hundred - 0.01, hundred) == -100.0
+    mixed = np.where(np.arange(100) < 58, hundred + 0.01, hundred - 0.01)
+    assert relative_performance(mixed, hundred) == 16.0  # 58 - 42: the paper's plain count
+    with pytest.raises(ValueError):
+        relative_performance(predator, prey[:3])
+
+
+def _same_run(a: Path, b: Path, roles=("chaser", "runner")) -> None:
+    for role in roles:
+        assert (a / role / "metrics.csv").read_text().splitlines()[1:] != []
+        left = [line.rsplit(",", 1)[0] for line in (a / role / "metrics.csv").read_text()
+                .splitlines()]  # all but the wall-clock seconds
+        right = [line.rsplit(",", 1)[0] for line in (b / role / "metrics.csv").read_text()
+                 .splitlines()]
+        assert left == right
+        with np.load(a / role / "champions.npz") as x, np.load(b / role / "champions.npz") as y:
+            for key in ("genes", "fitness", "generations"):
+                assert np.array_equal(x[key], y[key])
+
+
+def test_the_hall_of_fame_survives_resume_bit_identically(tmp_path, experiment):
+    straight = coevolve(experiment, tmp_path / "straight")
+    assert [r["generation"] for r in straight.metrics["runner"]] == [0, 1, 2]
+    short = load_roles_experiment(_write(tmp_path / "short.yaml", chase(generations=2)))
+    coevolve(short, tmp_path / "resumed")
+    halfway = RunFolder(tmp_path / "resumed").load_checkpoint()
+    assert halfway.meta["generation"] == 2
+    assert halfway.arrays["chaser.hall.genes"].shape[0] == 2  # generations 0 and 1
+    resume_coevolution(tmp_path / "resumed", generations=3)
+    _same_run(tmp_path / "straight", tmp_path / "resumed")
+    done = RunFolder(tmp_path / "resumed").load_checkpoint()
+    first = RunFolder(tmp_path / "straight").load_checkpoint()
+    for key in ("chaser.hall.genes", "runner.hall.genes", "chaser.optimiser.population"):
+        assert np.array_equal(done.arrays[key], first.arrays[key])
+    hall = done.arrays["runner.hall.generations"]
+    assert list(hall) == [0, 1, 2]
+
+
+def _write(path: Path, text: str) -> Path:
+    path.write_text(text)
+    return path
+
+
+def _cli_line(path: Path) -> str:
+    env = {**os.environ, "PYTHONPATH": str(HERE), "EVOSUB_ALLOW_MODULES": "coevo_task"}
+    done = subprocess.run([*EVOSUB, "validate", str(path)], capture_output=True, text=True,
+                          timeout=300, env=env)
+    lines = done.stderr.splitlines()
+    assert done.returncode == 2 and len(lines) == 1 and "Traceback" not in done.stderr, (
+        done.returncode, done.stderr)
+    return lines[0]
+
+
+ONE_ROLE = f"""
+  chaser:
+    robot: 0
+    architecture:{BRAIN}"""
+
+
+@pytest.mark.parametrize(("text", "where", "says"), [
+    (chase().replace("robot: 1", "robot: 2"), "roles.runner.robot:",
+     "got 2 (expected a robot of scene"),
+    (chase().replace("robot: 1", "robot: 0"), "roles.runner.robot:",
+     "robot 0 is already role 'chaser'"),
+    (chase().replace("{population: 3}", "{population: 3, seed: 4}"),
+     "roles.runner.evolution.seed:", "is the run's, shared by every role"),
+    (chase(roles=ONE_ROLE + "\n"), "roles:", "expected at least two populations"),
+    (chase(coevolution="{opponents: hall_of_fam}"), "coevolution.opponents:",
+     "did you mean 'hall_of_fame'"),
+    (chase(coevolution="{opponents: sample, n: 4}"), "coevolution.n:",
+     "expected at most role 'runner''s population, 3"),
+    (chase().replace("{population: 3}", "{population: 3, elitism: 5}"),
+     "roles.runner.evolution.elitism:", "expected in [0, population]"),
+    (chase().replace("robot: 1\n    architecture:\n      modules:",
+                     "robot: 1\n    architecture:\n      modulez:"),
+     "roles.runner.architecture.modulez:", "unknown key"),
+    (chase().replace("inputs: [ir], drives", "inputs: [lidar], drives", 1),
+     "roles.chaser.architecture.modules[0]", "lidar"),
+], ids=["robot-range", "robot-twice", "run-key-in-role", "one-role", "opponents-typo",
+        "sample-too-large", "role-evolution-value", "unknown-key", "missing-channel"])
+def test_bad_roles_input_is_one_line_from_the_cli(tmp_path, text, where, says):
+    path = _write(tmp_path / "bad.yaml", text)
+    line = _cli_line(path)
+    assert line.startswith(f"{path}:") and line.split(":")[1].isdigit(), line
+    assert where in line and says in line, line
