@@ -15,6 +15,7 @@ from typing import get_args, get_origin
 from evosub.robots.model import RobotModel
 from evosub.spec.evolution import EvolutionSpec
 from evosub.spec.experiment import ExperimentSpec
+from evosub.spec.roles import RolesExperimentSpec
 from evosub.worlds.scene import SceneSpec
 from evosub.worlds.tasks import TASKS
 
@@ -34,9 +35,9 @@ def _nested(tp: object) -> list[type]:
 
 def spec_keys() -> dict[str, set[str]]:
     """``class name -> the keys a file may write`` for every spec class reachable from the
-    three top-level file kinds."""
+    top-level file kinds (a roles experiment's too)."""
     seen: dict[str, set[str]] = {}
-    todo: list[type] = [ExperimentSpec, SceneSpec, RobotModel]
+    todo: list[type] = [ExperimentSpec, RolesExperimentSpec, SceneSpec, RobotModel]
     while todo:
         cls = todo.pop()
         if cls.__name__ in seen:

@@ -21,7 +21,7 @@ import os
 from typing import Any
 
 from evosub.adapters.extras import missing_extra
-from evosub.run.evaluate import Chunk, ChunkEvaluator, ChunkResult, Tick, evaluator_for
+from evosub.run.evaluate import Chunk, ChunkResult, Tick, evaluator_for
 from evosub.run.setup import EvalSetup
 
 try:

@@ -81,8 +81,10 @@ def cmd_ciao(args: argparse.Namespace) -> int:
         raise SpecError(str(folder), 0, "", "not the run folder of a roles experiment "
                         "(expected what evosub evolve writes for a file with roles:)")
     display = ProgressDisplay(quiet=args.quiet, verbose=args.verbose)
-    counter = (lambda done, total: display.advance("master tournament", done, total,
-                                                   "meetings"))
+
+    def counter(done: int, total: int) -> None:
+        display.advance("master tournament", done, total, "meetings")
+
     result = master_tournament(folder, trials=args.trials, engine=args.engine,
                                every=args.every, tick=counter)
     display.finish()

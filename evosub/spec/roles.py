@@ -28,11 +28,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
-from typing import Any, Literal
+from typing import Literal
 
 import yaml
 
-from evosub.errors import KeyPath, MAX_COUNT, Source, SpecError, SpecValueError, bad_value
+from evosub.errors import MAX_COUNT, KeyPath, Source, SpecError, SpecValueError, bad_value
 from evosub.spec.architecture import ArchitectureSpec
 from evosub.spec.evolution import EvolutionSpec, TaskSpec
 from evosub.spec.experiment import EpisodeSpec, Experiment, ExperimentSpec, check_experiment
