@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import csv
 import io
+import sys
 from pathlib import Path
 
 from evosub.commands.progress import ProgressDisplay
@@ -22,6 +23,8 @@ from evosub.run.ciao import master_tournament, run_index
 from evosub.run.coevolve import CoevolutionSummary, coevolve, resume_coevolution
 from evosub.run.folder import RunFolder
 from evosub.spec.roles import declares_roles, load_roles_experiment
+
+EXIT_INTERRUPTED = 130
 
 
 def is_roles_run(folder: str | Path) -> bool:
@@ -45,6 +48,18 @@ def _report(summary: CoevolutionSummary) -> None:
         print(f"  {folder / name} (metrics.csv, champion.json, champions.npz)")
 
 
+def _interrupted(out: str | Path) -> int:
+    """Ctrl-C: one line saying how far the run got and how to continue it; exit status 130."""
+    folder = RunFolder(out)
+    try:
+        done = len(folder.load_checkpoint().meta.get("roles", {}).popitem()[1]["metrics"])
+    except (SpecError, KeyError, IndexError):
+        done = 0
+    where = f"after generation {done}" if done else "before the first generation finished"
+    print(f"interrupted {where}; continue with: evosub resume {folder.path}", file=sys.stderr)
+    return EXIT_INTERRUPTED
+
+
 def cmd_coevolve(args: argparse.Namespace, path: Path, display: ProgressDisplay) -> int:
     """``evosub evolve`` of a roles experiment."""
     for flag, value in (("--seeds", args.seeds), ("--stage", args.stage)):
@@ -59,17 +74,23 @@ def cmd_coevolve(args: argparse.Namespace, path: Path, display: ProgressDisplay)
             sets.append(f"evolution.{key}={value}")
     experiment = load_roles_experiment(path, sets)
     out = args.out or str(Path("runs") / experiment.spec.name)
-    summary = coevolve(experiment, out, workers=args.workers, progress=display.evolution,
-                       force=args.force, backend=args.backend, address=args.address)
+    try:
+        summary = coevolve(experiment, out, workers=args.workers, progress=display.evolution,
+                           force=args.force, backend=args.backend, address=args.address)
+    except KeyboardInterrupt:
+        return _interrupted(out)
     _report(summary)
     return 0
 
 
 def cmd_coresume(args: argparse.Namespace, display: ProgressDisplay) -> int:
     """``evosub resume`` of a roles run."""
-    summary = resume_coevolution(args.dir, workers=args.workers, generations=args.generations,
-                                 progress=display.evolution, backend=args.backend,
-                                 address=args.address)
+    try:
+        summary = resume_coevolution(args.dir, workers=args.workers,
+                                     generations=args.generations, progress=display.evolution,
+                                     backend=args.backend, address=args.address)
+    except KeyboardInterrupt:
+        return _interrupted(args.dir)
     _report(summary)
     return 0
 

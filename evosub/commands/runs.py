@@ -56,10 +56,7 @@ def _report(summary: Any) -> None:
 def cmd_evolve(args: argparse.Namespace) -> int:
     path = experiment_path(args.file)
     if declares_roles(path):  # several populations: evosub.commands.coevo
-        try:
-            return cmd_coevolve(args, path, display(args))
-        except KeyboardInterrupt:
-            return _interrupted(args.out or "runs")
+        return cmd_coevolve(args, path, display(args))
     if args.seeds is not None:
         return _evolve_sweep(args)
     experiment = prepare_experiment(args.file, args.set, args.seed, args.generations,
@@ -109,10 +106,7 @@ def _evolve_sweep(args: argparse.Namespace) -> int:
 
 def cmd_resume(args: argparse.Namespace) -> int:
     if is_roles_run(args.dir):
-        try:
-            return cmd_coresume(args, display(args))
-        except KeyboardInterrupt:
-            return _interrupted(args.dir)
+        return cmd_coresume(args, display(args))
     try:
         summary = resume(args.dir, workers=args.workers, generations=args.generations,
                          progress=display(args).evolution, backend=args.backend,

@@ -17,6 +17,7 @@ import pytest
 
 from evosub.evolution.coevolution import HallOfFame, opponents, relative_performance
 from evosub.run.backends import make_backend
+from evosub.run.ciao import CIAO_TAG, master_tournament, read_champions, run_index
 from evosub.run.coevolve import coevolve, play_chunks, resume_coevolution, schedule
 from evosub.run.folder import RunFolder
 from evosub.run.meetings import MeetingChunk, MeetingEvaluator, meeting_setup
@@ -196,6 +197,15 @@ def test_the_hall_of_fame_survives_resume_bit_identically(tmp_path, experiment):
         assert np.array_equal(done.arrays[key], first.arrays[key])
     hall = done.arrays["runner.hall.generations"]
     assert list(hall) == [0, 1, 2]
+    # the master tournament's cell (i, j) is champion i against champion j, on its own seed
+    tournament = master_tournament(tmp_path / "straight")
+    assert tournament.first.shape == (3, 3) and tournament.names == ("chaser", "runner")
+    a, b = (read_champions(tmp_path / "straight", r) for r in ("chaser", "runner"))
+    direct = MeetingEvaluator(meeting_setup(experiment)).play(
+        [a.genes[2:3], b.genes[1:2]], [np.random.SeedSequence([7, CIAO_TAG, 2, 1, 0])])
+    assert direct[0, 0] == tournament.first[2, 1] and direct[0, 1] == tournament.second[2, 1]
+    means = [[r["mean"] for r in straight.metrics[role]] for role in ("chaser", "runner")]
+    assert run_index(tmp_path / "straight") == relative_performance(*map(np.array, means))
 
 
 def _write(path: Path, text: str) -> Path:
@@ -245,3 +255,35 @@ def test_bad_roles_input_is_one_line_from_the_cli(tmp_path, text, where, says):
     line = _cli_line(path)
     assert line.startswith(f"{path}:") and line.split(":")[1].isdigit(), line
     assert where in line and says in line, line
+
+
+def _cli(*args: str, cwd: Path) -> subprocess.CompletedProcess:
+    env = {**os.environ, "PYTHONPATH": str(HERE), "EVOSUB_ALLOW_MODULES": "coevo_task"}
+    return subprocess.run([*EVOSUB, *args], capture_output=True, text=True, timeout=600,
+                          env=env, cwd=cwd)
+
+
+def test_a_roles_experiment_evolves_resumes_and_plays_its_master_tournament_from_the_cli(
+        tmp_path):
+    path = _write(tmp_path / "chase.yaml", chase(steps=8))
+    done = _cli("evolve", str(path), "--out", "run", "--generations", "2", cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    for role in ("chaser", "runner"):  # one progress line per role and generation
+        assert f"[{role}] generation 2/2" in done.stderr
+        assert (tmp_path / "run" / role / "champion.json").is_file()
+    assert "chaser: 2 generation(s)" in done.stdout
+    done = _cli("resume", "run", "--generations", "3", cwd=tmp_path)
+    assert done.returncode == 0 and "[runner] generation 3/3" in done.stderr, done.stderr
+    done = _cli("ciao", "run", cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert "relative performance index (chaser vs runner" in done.stdout
+    rows = (tmp_path / "run" / "ciao.csv").read_text().splitlines()
+    assert rows[0] == "chaser_generation,runner_generation,chaser_fitness,runner_fitness"
+    cells = [tuple(map(float, r.split(","))) for r in rows[1:]]
+    assert sorted((int(a), int(b)) for a, b, _, _ in cells) == [
+        (i, j) for i in range(3) for j in range(3)]
+    assert all(abs(f + g - 1.0) < 1e-12 for _, _, f, g in cells)  # one episode, both scores
+    assert (tmp_path / "run" / "ciao.png").stat().st_size > 0
+    line = _cli("evolve", str(path), "--out", "other", "--stage", "x", cwd=tmp_path)
+    assert line.returncode == 2 and line.stderr.startswith("--stage: chase.yaml co-evolves")
+    assert not (tmp_path / "other").exists()
