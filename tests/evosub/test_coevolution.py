@@ -21,7 +21,11 @@ from evosub.run.ciao import CIAO_TAG, master_tournament, read_champions, run_ind
 from evosub.run.coevolve import coevolve, play_chunks, resume_coevolution, schedule
 from evosub.run.folder import RunFolder
 from evosub.run.meetings import MeetingChunk, MeetingEvaluator, meeting_setup
+from evosub.run.setup import install
 from evosub.spec.roles import load_roles_experiment
+from evosub.worlds.engines import make_world
+from evosub.worlds.meeting import MeetingScore, play_meeting
+from evosub.worlds.tasks import arena_bounds
 
 ROOT = Path(__file__).resolve().parents[2]
 PAIR = ROOT / "evosub" / "adapters" / "scenes" / "pair.yaml"
@@ -287,3 +291,36 @@ def test_a_roles_experiment_evolves_resumes_and_plays_its_master_tournament_from
     line = _cli("evolve", str(path), "--out", "other", "--stage", "x", cwd=tmp_path)
     assert line.returncode == 2 and line.stderr.startswith("--stage: chase.yaml co-evolves")
     assert not (tmp_path / "other").exists()
+
+
+def test_a_task_that_is_not_per_robot_is_scored_once_per_role_from_its_robot_s_view(tmp_path):
+    """``phi`` scores one robot: each role gets its own instance, fed its robot's view. With
+    the runner standing still (zero weights, linear outputs), the chaser scores what it scores
+    with no runner policy at all (an undriven robot stands still), and the runner scores 0."""
+    linear = BRAIN.replace("weight_range: [-1, 1]", "weight_range: [-1, 1], transfer: linear")
+    roles = f"""
+  chaser:
+    robot: 0
+    architecture:{linear}
+  runner:
+    robot: 1
+    architecture:{linear}
+"""
+    text = chase(steps=15, roles=roles).replace('"coevo_task:ChaseTask"', "phi")
+    experiment = load_roles_experiment(_write(tmp_path / "phi.yaml", text))
+    setup = meeting_setup(experiment)
+    rng = np.random.default_rng(5)
+    genes = rng.uniform(-1, 1, (3, setup.roles[0].gmap.layout.size))
+    still = np.zeros((3, setup.roles[1].gmap.layout.size))
+    seeds = [np.random.SeedSequence([3, k]) for k in range(3)]
+    met = MeetingEvaluator(setup).play([genes, still], seeds)
+    assert np.all(met[:, 0] > 0) and np.all(met[:, 1] == 0.0)
+    world = make_world(setup.world, 3, setup.engine)
+    controller = setup.roles[0].controller()
+    install(controller, setup.roles[0].gmap, genes)
+    task = setup.roles[0].task
+    score = MeetingScore(lambda: task.build(life=15), [0], 3,
+                         arena_bounds(setup.world.arena.segments()))
+    play_meeting(world, [(0, controller)], seeds, setup.plan, score)
+    world.close()
+    assert np.array_equal(score.fitness()[:, 0], met[:, 0])
