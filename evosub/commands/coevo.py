@@ -122,7 +122,7 @@ def cmd_ciao(args: argparse.Namespace) -> int:
     png_path = Path(args.output) if args.output else folder / "ciao.png"
     csv_path = write_text(png_path.with_suffix(".csv"), buf.getvalue())
     index = run_index(folder)
-    png = ciao_png(png_path, first, names,
+    png = ciao_png(png_path, first, names, generations=result.generations,
                    title=f"{folder.name}: master tournament ({args.trials} tournament(s) per "
                          f"cell); relative performance {index:+.0f}")
     print(f"relative performance index ({names[0]} vs {names[1]}, population means): "

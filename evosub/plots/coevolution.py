@@ -40,16 +40,26 @@ def population_png(path: str | Path, metrics: Mapping[str, Sequence[Mapping[str,
     return save_figure(fig, path)
 
 
-def ciao_png(path: str | Path, matrix: np.ndarray, names: Sequence[str],
-             title: str = "") -> Path:
-    """The master tournament: ``matrix[i, j]`` is ``names[0]``'s fitness when its generation
-    ``i`` champion meets ``names[1]``'s generation ``j`` champion (0 to 1)."""
+def _extent(generations: np.ndarray) -> tuple[float, float]:
+    """Cell edges around evenly spaced generations (every k-th champion)."""
+    step = float(generations[1] - generations[0]) if len(generations) > 1 else 1.0
+    return float(generations[0]) - step / 2, float(generations[-1]) + step / 2
+
+
+def ciao_png(path: str | Path, matrix: np.ndarray, names: Sequence[str], title: str = "",
+             generations: tuple[np.ndarray, np.ndarray] | None = None) -> Path:
+    """The master tournament: ``matrix[i, j]`` is ``names[0]``'s fitness when its champion of
+    generation ``generations[0][i]`` meets ``names[1]``'s of ``generations[1][j]`` (default:
+    generations 0, 1, 2 …), from 0 to 1."""
+    rows, cols = (np.arange(n) for n in matrix.shape) if generations is None else generations
     fig, ax = plt.subplots(figsize=(5.6, 4.8))
     image = ax.imshow(matrix, origin="lower", cmap="viridis", vmin=0.0, vmax=1.0,
-                      aspect="auto", interpolation="nearest")
+                      aspect="auto", interpolation="nearest",
+                      extent=(*_extent(np.asarray(cols)), *_extent(np.asarray(rows))))
     ax.set_xlabel(f"{names[1]} champion of generation")
     ax.set_ylabel(f"{names[0]} champion of generation")
-    ax.plot([0, matrix.shape[1] - 1], [0, matrix.shape[0] - 1], color="white", lw=0.6, alpha=0.6)
+    top = float(min(rows[-1], cols[-1]))
+    ax.plot([0, top], [0, top], color="white", lw=0.6, alpha=0.6)
     fig.colorbar(image, ax=ax, label=f"{names[0]} fitness")
     ax.set_title(title, fontsize=9)
     return save_figure(fig, path)
