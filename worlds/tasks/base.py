@@ -42,7 +42,8 @@ class Task:
             whose name is the task parameter ``parameter`` (the cart's ``force``).
         per_robot: Whether :meth:`fitness` scores every robot of the world, ``(P, robots)``,
             rather than the one controlled robot, ``(P,)``: several populations meeting in one
-            episode each take their own column (the pursuit's predator and prey).
+            episode each take their own column (the pursuit's predator and prey;
+            :mod:`evosub.worlds.meeting`).
         multi_robot: Whether :meth:`step` is given every robot's observations, commands and
             events with the robot axis kept, ``(P, robots, width)`` / ``(P, robots)``, rather
             than robot 0's: a task about how robots meet needs them all.
