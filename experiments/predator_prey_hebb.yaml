@@ -30,7 +30,8 @@ roles:
           config:
             generator:
               class: recurrent_perceptron
-              config: {inputs: [camera, ir], synapses: hebb}
+              config: {inputs: [camera, ir], invert: [camera], synapses: hebb, channel_widths: {camera: 5}}
+            channel_widths: {camera: 5}
   prey:
     robot: 1
     architecture:

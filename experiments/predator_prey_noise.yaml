@@ -30,7 +30,8 @@ roles:
           config:
             generator:
               class: recurrent_perceptron
-              config: {inputs: [camera, ir], synapses: noise}
+              config: {inputs: [camera, ir], invert: [camera], synapses: noise, channel_widths: {camera: 5}}
+            channel_widths: {camera: 5}
   prey:
     robot: 1
     architecture:
