@@ -43,7 +43,7 @@ MAY_IMPORT = {
     "arbitration": {"leaves", "genomes", "behaviours", "numpy", "networkx"},
     "evolution": {"leaves", "genomes", "numpy"},
     "robots": {"leaves", "numpy", "pybullet"},
-    "worlds": {"leaves", "robots", "numpy", "pybullet", "numba"},
+    "worlds": {"leaves", "robots", "numpy", "pybullet", "numba", "imageio"},
     "spec": RUNTIME | {"robots", "worlds", "numpy", "yaml"},
     "plots": RUNTIME | {"robots", "worlds", "numpy", "networkx", "matplotlib", "imageio"},
     "run": RUNTIME | {"robots", "worlds", "spec", "plots", "numpy"},

@@ -140,7 +140,7 @@ class Behaviour:
 def _loops(scene: SceneSpec, centre: np.ndarray) -> bool:
     """Whether an obstacle covers the arena's centre, so that going round it is a lap."""
     # a point, but the box test is strict: a micrometre of radius makes "inside" count
-    return bool(scene.obstacles) and bool(overlaps_fixed(scene, centre[None], 1e-6)[0])
+    return bool(scene.solids) and bool(overlaps_fixed(scene, centre[None], 1e-6)[0])
 
 
 class BehaviourMeter:

@@ -92,7 +92,7 @@ def _build_walls(cid: int, scene: SceneSpec, brightness: dict[int, float]) -> No
 
 
 def _build_obstacles(cid: int, scene: SceneSpec, brightness: dict[int, float]) -> None:
-    for ob in scene.obstacles:
+    for ob in scene.solids:
         if ob.shape == "box":
             assert ob.size is not None
             shape, visual = _box(cid, (ob.size[0] / 2, ob.size[1] / 2, ob.height / 2), ob.colour)

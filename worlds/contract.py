@@ -18,7 +18,8 @@ import numpy as np
 
 from evosub.worlds.protocol import World
 
-ACTUATOR_WIDTHS = {"wheels": 2, "gripper": 2, "force": 1}
+ACTUATOR_WIDTHS = {"wheels": 2, "gripper": 2, "force": 1, "steering": 5, "throttle": 3,
+                   "memory": 2}
 """Widths of the actuators an engine may declare (commands are ``(batch, robots, width)``)."""
 
 

@@ -19,11 +19,14 @@ from __future__ import annotations
 from typing import Any, TypeAlias
 
 from evosub.registry import Registry, unknown_name_hint
+from evosub.worlds.fleet import ACTUATORS as FLEET_ACTUATORS
+from evosub.worlds.fleet import CHANNELS as FLEET_CHANNELS
+from evosub.worlds.fleet import FleetScene
 from evosub.worlds.pole import PoleConfig, PoleWorld
 from evosub.worlds.protocol import World
 from evosub.worlds.scene import SceneSpec
 
-WorldSpec: TypeAlias = SceneSpec | PoleConfig
+WorldSpec: TypeAlias = SceneSpec | PoleConfig | FleetScene
 
 ENGINES: Registry[Any] = Registry(
     "engine",
@@ -34,6 +37,11 @@ ENGINES: Registry[Any] = Registry(
 )
 
 DEFAULT_ENGINE = "pybullet"
+
+FLEET_ENGINES: Registry[Any] = Registry(
+    "fleet engine", {"kinematic": "evosub.worlds.kinematic.fleet_world:FleetWorld"})
+"""The engines that run a fleet world (:mod:`evosub.worlds.fleet`): the kinematic one only,
+so far — its pybullet counterpart is not built."""
 
 
 def unknown_engine(name: str) -> str:
@@ -50,6 +58,8 @@ def interface(spec: WorldSpec) -> tuple[dict[str, int], tuple[str, ...]]:
     """
     if isinstance(spec, PoleConfig):
         return {"pole": spec.n_obs}, ("force",)
+    if isinstance(spec, FleetScene):
+        return dict(FLEET_CHANNELS), tuple(FLEET_ACTUATORS)
     counts = {r.model.ir.count for r in spec.robots}  # type: ignore[union-attr]
     if len(counts) > 1:
         raise ValueError("all robots of a world must have the same number of IR sensors")
@@ -70,6 +80,11 @@ def make_world(spec: WorldSpec, batch: int = 1, engine: str = DEFAULT_ENGINE) ->
     """``batch`` copies of the world ``spec`` on ``engine`` (the cart-pole ignores it)."""
     if isinstance(spec, PoleConfig):
         return PoleWorld(spec, batch)
+    if isinstance(spec, FleetScene):
+        if engine not in FLEET_ENGINES:
+            raise ValueError(f"a fleet world runs on the kinematic engine only (got {engine!r})")
+        fleet: World = FLEET_ENGINES.resolve(engine)(spec, batch)
+        return fleet
     cls = ENGINES.resolve(engine)
     world: World = cls(spec, batch)
     return world

@@ -27,7 +27,7 @@ def view_bounds(world: World, margin: float = 0.03) -> tuple[float, float, float
     """
     scene = world.scene
     points = [p for seg in scene.arena.segments() for p in seg]
-    for ob in scene.obstacles:
+    for ob in scene.solids:
         r = ob.radius if ob.radius is not None else float(np.hypot(*ob.size)) / 2  # type: ignore[misc]
         points += [
             (ob.position[0] - r, ob.position[1] - r),

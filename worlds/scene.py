@@ -15,6 +15,7 @@ import numpy as np
 
 from evosub.errors import Source, SpecError, SpecValueError, bad_value, format_key
 from evosub.robots.model import CameraSpec, GripperSpec, RobotModel
+from evosub.worlds.grid import MapSpec
 
 Vec2 = tuple[float, float]
 Vec3 = tuple[float, float, float]
@@ -243,6 +244,7 @@ class SceneSpec:
     solver_iterations: int = 10
     noise: float = 0.0
     description: str = ""
+    map: str | MapSpec | None = None
 
     def __post_init__(self) -> None:
         _positive(self, "control_dt", "physics_dt")
@@ -269,6 +271,17 @@ class SceneSpec:
     def substeps(self) -> int:
         return round(self.control_dt / self.physics_dt)
 
+    @property
+    def solids(self) -> tuple[ObstacleSpec, ...]:
+        """The fixed obstacles every engine builds: ``obstacles``, then the ``map``'s occupied
+        cells as merged boxes (:mod:`evosub.worlds.grid`), as tall as the arena's walls."""
+        if not isinstance(self.map, MapSpec):  # a path is resolved by the spec layer
+            return self.obstacles
+        height, colour = self.arena.wall_height, self.arena.colour
+        return self.obstacles + tuple(
+            ObstacleSpec("box", (x, y), size=(sx, sy), height=height, colour=colour)
+            for x, y, sx, sy in self.map.grid.boxes())
+
 
 def segment_distance(points: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Distance from each of ``points (N, 2)`` to each segment ``a, b (M, 2)`` → (N, M)."""
@@ -288,7 +301,7 @@ def overlaps_fixed(scene: SceneSpec, xy: np.ndarray, radius: float) -> np.ndarra
         b = np.array([s[1] for s in segs], dtype=float)
         clearance = radius + scene.arena.wall_thickness / 2
         hit |= (segment_distance(xy, a, b) < clearance).any(axis=1)
-    for ob in scene.obstacles:
+    for ob in scene.solids:
         local = xy - np.asarray(ob.position)
         if ob.shape == "cylinder":
             assert ob.radius is not None
@@ -314,7 +327,7 @@ def check_scene(scene: SceneSpec, models: list[RobotModel], source: Source) -> N
                 f"at ({placement.pose[0]}, {placement.pose[1]})",
             )
     halves = [scene.arena.wall_thickness / 2] if scene.arena.segments() else []
-    halves += [ob.half_thickness for ob in scene.obstacles]
+    halves += [ob.half_thickness for ob in scene.solids]
     thinnest = min(halves, default=float(np.inf))
     for i, model in enumerate(models):
         travel = model.max_speed * scene.physics_dt

@@ -18,6 +18,7 @@ from evosub.errors import SpecError
 from evosub.robots.model import RobotModel
 from evosub.run.checks import check_runnable
 from evosub.spec.experiment import ExperimentSpec, check_experiment
+from evosub.spec.fleets import load_fleet
 from evosub.spec.reader import compose, load, read_text
 from evosub.spec.scenes import load_scene
 from evosub.spec.stock import (
@@ -48,6 +49,10 @@ def _check_study(path: Path) -> None:
         prepare_experiment(experiment, list(run.sets))
 
 
+def _check_fleet(path: Path) -> None:
+    load_fleet(path)
+
+
 def _check_robot(path: Path) -> None:
     load(RobotModel, path)
 
@@ -55,6 +60,7 @@ def _check_robot(path: Path) -> None:
 # The top-level key that tells a file's kind, and the checker for that kind.
 KINDS: dict[str, tuple[str, Callable[[Path], None]]] = {
     "arena": ("world", _check_scene),
+    "teams": ("fleet world", _check_fleet),
     "architecture": ("experiment", _check_experiment),
     "max_speed": ("robot model", _check_robot),
     "experiment": ("study", _check_study),

@@ -52,7 +52,7 @@ def draw_scene(ax: plt.Axes, scene: SceneSpec, objects: np.ndarray | None = None
     for (ax0, ay0), (bx, by) in scene.arena.segments():
         lw = max(1.0, 300 * t) if wall_points is None else max(0.5, wall_points)
         ax.plot([ax0, bx], [ay0, by], color="#555555", lw=lw, solid_capstyle="butt")
-    for ob in scene.obstacles:
+    for ob in scene.solids:
         if ob.shape == "cylinder":
             ax.add_patch(Circle(ob.position, ob.radius, color="#777777"))
         else:

@@ -7,6 +7,7 @@ from pathlib import Path
 
 from evosub.errors import Source, SpecError
 from evosub.robots.model import RobotModel
+from evosub.spec.maps import resolve_map
 from evosub.spec.reader import load
 from evosub.spec.stock import find, stock_names, stock_path, unknown_stock
 from evosub.worlds.engines import DEFAULT_ENGINE, make_world
@@ -46,6 +47,8 @@ def load_scene(name_or_path: str | Path) -> tuple[SceneSpec, list[RobotModel], S
     """Read, resolve and check a scene; every problem is a :class:`SpecError`."""
     path = scene_path(name_or_path)
     scene, source = load(SceneSpec, path)
+    if scene.map is not None:
+        scene = replace(scene, map=resolve_map(scene.map, path.parent, source, ("map",)))
     models = [
         resolve_model(r.model, path.parent, source, ("robots", i, "model"))
         for i, r in enumerate(scene.robots)

@@ -84,7 +84,7 @@ class Layout:
                  t / 2, arena.wall_height, _shade(arena.colour))
             )
         cylinders = []
-        for ob in scene.obstacles:
+        for ob in scene.solids:
             if ob.shape == "box":
                 assert ob.size is not None
                 yaw = float(np.radians(ob.yaw))
@@ -245,7 +245,7 @@ def _substeps(scene: SceneSpec, models: list[RobotModel]) -> dict:
     pushes it back to the side it came from (no tunnelling at any speed or step).
     """
     halves = [scene.arena.wall_thickness / 2] if scene.arena.segments() else []
-    halves += [ob.half_thickness for ob in scene.obstacles]
+    halves += [ob.half_thickness for ob in scene.solids]
     halves += [o.diameter / 2 for o in scene.objects]
     halves += [m.radius for m in models]
     travel = max(m.max_speed for m in models) * scene.control_dt

@@ -28,7 +28,7 @@ def placement_tables(scene: SceneSpec, models: list[RobotModel]) -> tuple[np.nda
     segs = scene.arena.segments()
     walls = np.array([(*a, *b) for a, b in segs], dtype=float).reshape(-1, 4)
     cyl, box = [], []
-    for ob in scene.obstacles:
+    for ob in scene.solids:
         if ob.shape == "cylinder":
             cyl.append((*ob.position, ob.radius))
         else:

@@ -39,12 +39,17 @@ class Task:
             a task scored in an experiment's scene.
         signals: ``{actuator: parameter}``: world actuators driven by a controller signal
             whose name is the task parameter ``parameter`` (the cart's ``force``).
+        per_robot: ``fitness()`` is ``(P, robots)``: one score per robot of a meeting.
+        multi_robot: ``step`` is given every robot's readings and events, the robot axis
+            kept: ``(P, robots, width)`` and ``(P, robots)``.
     """
 
     needs_objects: ClassVar[bool] = False
     needs_poses: ClassVar[bool] = False
     world: ClassVar[str | None] = None
     signals: ClassVar[Mapping[str, str]] = {}
+    per_robot: ClassVar[bool] = False
+    multi_robot: ClassVar[bool] = False
     life: int = 200
 
     def __post_init__(self) -> None:

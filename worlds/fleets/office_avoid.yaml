@@ -1,0 +1,13 @@
+name: office_avoid
+description: >
+  The ESP robot-control paper's first scenario, obstacle avoidance: eight robots, four red and
+  four green, in the office floor's corridors (worlds/maps/office.yaml), no waypoints. Fitness:
+  task fleet_avoid (docs/scenarios_r8.md).
+map: ../maps/office.yaml
+control_dt: 1.0
+randomise: {position: 0.5, heading: 30}
+teams:
+  red:
+    robots: [[10.0, 2.25, 0], [35.0, 2.25, 0], [55.0, 2.25, 180], [80.0, 2.25, 180]]
+  green:
+    robots: [[10.0, 49.75, 0], [35.0, 49.75, 180], [55.0, 49.75, 0], [80.0, 49.75, 180]]

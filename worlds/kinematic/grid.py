@@ -1,0 +1,98 @@
+"""Rays and discs against an occupancy grid, compiled: what a map of thousands of cells needs.
+
+The box kernel (``kernel.py``) tests every ray against every solid, which is right for a few
+walls and obstacles and hopeless for a scanned floor of 300,000 cells. Here a ray walks the
+grid cell by cell (Amanatides & Woo's digital differential analyser), so its cost is the
+number of cells it crosses, whatever the size of the map; a disc tests only the cells under
+its bounding box. Outside the grid counts as solid (:mod:`evosub.worlds.grid`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _solid(solid: np.ndarray, ix: int, iy: int) -> bool:
+    if ix < 0 or iy < 0 or iy >= solid.shape[0] or ix >= solid.shape[1]:
+        return True
+    return bool(solid[iy, ix])
+
+
+@njit(cache=True, error_model="numpy")
+def cast(solid: np.ndarray, res: float, ox: float, oy: float, x: float, y: float, c: float,
+         s: float, reach: float) -> float:
+    """Distance from ``(x, y)`` along ``(c, s)`` (a unit vector) to the first solid cell's
+    edge, or ``reach`` if there is none that close; 0 from inside a solid cell."""
+    gx, gy = (x - ox) / res, (y - oy) / res
+    ix, iy = int(math.floor(gx)), int(math.floor(gy))
+    if _solid(solid, ix, iy):
+        return 0.0
+    big = 1e30
+    if c > 0.0:
+        step_x, t_x, d_x = 1, (ix + 1 - gx) * res / c, res / c
+    elif c < 0.0:
+        step_x, t_x, d_x = -1, (gx - ix) * res / -c, res / -c
+    else:
+        step_x, t_x, d_x = 0, big, big
+    if s > 0.0:
+        step_y, t_y, d_y = 1, (iy + 1 - gy) * res / s, res / s
+    elif s < 0.0:
+        step_y, t_y, d_y = -1, (gy - iy) * res / -s, res / -s
+    else:
+        step_y, t_y, d_y = 0, big, big
+    while True:
+        if t_x < t_y:
+            t = t_x
+            ix += step_x
+            t_x += d_x
+        else:
+            t = t_y
+            iy += step_y
+            t_y += d_y
+        if t >= reach:
+            return reach
+        if _solid(solid, ix, iy):
+            return t
+
+
+@njit(cache=True, error_model="numpy")
+def disc_hits(solid: np.ndarray, res: float, ox: float, oy: float, x: float, y: float,
+              r: float) -> bool:
+    """Whether a disc of radius ``r`` at ``(x, y)`` overlaps a solid cell (or leaves the grid)."""
+    ix0 = int(math.floor((x - r - ox) / res))
+    ix1 = int(math.floor((x + r - ox) / res))
+    iy0 = int(math.floor((y - r - oy) / res))
+    iy1 = int(math.floor((y + r - oy) / res))
+    r2 = r * r
+    for iy in range(iy0, iy1 + 1):
+        cy0 = oy + iy * res
+        ny = min(max(y, cy0), cy0 + res) - y
+        for ix in range(ix0, ix1 + 1):
+            if not _solid(solid, ix, iy):
+                continue
+            cx0 = ox + ix * res
+            nx = min(max(x, cx0), cx0 + res) - x
+            if nx * nx + ny * ny < r2:
+                return True
+    return False
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def ray_disc(x: float, y: float, c: float, s: float, cx: float, cy: float, r: float) -> float:
+    """Distance along the ray to a disc's edge, or infinity if the ray misses it (a ray
+    starting inside the disc: 0)."""
+    dx, dy = cx - x, cy - y
+    along = dx * c + dy * s
+    d2 = dx * dx + dy * dy
+    if d2 <= r * r:
+        return 0.0
+    if along <= 0.0:
+        return math.inf
+    gap2 = d2 - along * along
+    if gap2 > r * r:
+        return math.inf
+    return along - math.sqrt(r * r - gap2)
