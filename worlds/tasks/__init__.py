@@ -18,6 +18,15 @@ from evosub.registry import Registry, UnknownNameError
 from evosub.worlds.tasks.balance import BalanceTask, SinglePoleTask
 from evosub.worlds.tasks.base import Bounds, Task, TaskError
 from evosub.worlds.tasks.coverage import CoverageGrid, CoverageTask
+from evosub.worlds.tasks.fleet import (
+    AvoidTask,
+    FleetTask,
+    MutualismTask,
+    ParasitismTask,
+    PredatorPreyTask,
+    TeamWaypointTask,
+    WaypointTask,
+)
 from evosub.worlds.tasks.phi import (
     CollectTask,
     ObjectLedger,
@@ -33,6 +42,7 @@ __all__ = [
     "CollectTask",
     "CoverageGrid",
     "CoverageTask",
+    "FleetTask",
     "ObjectLedger",
     "PhiTask",
     "RewardEndTask",
@@ -57,6 +67,13 @@ TASKS: Registry[type[Task]] = Registry(
         "reward_end": RewardEndTask,
         "single_pole": SinglePoleTask,
         "double_pole": BalanceTask,
+        "fleet": FleetTask,
+        "fleet_avoid": AvoidTask,
+        "fleet_waypoints": WaypointTask,
+        "fleet_team_waypoints": TeamWaypointTask,
+        "fleet_predator_prey": PredatorPreyTask,
+        "fleet_mutualism": MutualismTask,
+        "fleet_parasitism": ParasitismTask,
     },
     base=Task,
 )
