@@ -1,6 +1,6 @@
 """The fleet world's schema: eight steering robots of two teams on an occupancy-grid map.
 
-This is the world of the ESP robot-control paper (docs/references.md; docs/fleet.md): robots
+This is the world of the ESP robots paper (docs/references.md; docs/fleet.md): robots
 that steer and throttle rather than drive two wheels, see with seven range beams and four
 direction-only sensors per kind of thing (team robot, opponent robot, team waypoint, opponent
 waypoint), and die on any collision. It shares no sensor or motor with the Khepera scenes, so

@@ -33,23 +33,23 @@ def check_fleet(scene: FleetScene, source: Source) -> None:
     grid = scene.grid.grid
     radius = scene.vehicle.radius
 
-    def hits(x: float, y: float, r: float) -> bool:
-        return bool(disc_hits(grid.solid, grid.resolution, grid.origin[0], grid.origin[1], x, y,
-                              r))
+    def hits(xy: tuple[float, float], r: float) -> bool:
+        return bool(disc_hits(grid.solid, grid.resolution, grid.origin[0], grid.origin[1], xy[0],
+                              xy[1], r))
 
     placed: list[tuple[tuple, float, float]] = []
     for team in TEAMS:
         for i, (x, y, _) in enumerate(getattr(scene.teams, team).robots):
             key = ("teams", team, "robots", i)
-            if hits(x, y, radius):
+            if hits((x, y), radius):
                 raise source.error(key, f"the robot (radius {radius} m) starts inside a wall "
                                         f"at ({x}, {y}) (expected a free cell of the map)")
-            for other, ox, oy in placed:
+            for _, ox, oy in placed:
                 if np.hypot(x - ox, y - oy) < 2 * radius:
                     raise source.error(key, f"overlaps the robot at ({ox}, {oy}) (expected at "
                                             f"least {2 * radius:g} m between centres)")
             placed.append((key, x, y))
     for i, w in enumerate(scene.waypoints):
-        if hits(*w.position, 1e-6):
+        if hits(w.position, 1e-6):
             raise source.error(("waypoints", i, "position"),
                                f"{list(w.position)} is inside a wall (expected a free cell)")

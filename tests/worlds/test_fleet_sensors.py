@@ -4,10 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from fleet_helpers import fleet, walled
 
 from evosub.worlds.kinematic.fleet_world import FleetWorld
-
-from fleet_helpers import fleet, walled
 
 RES = 0.25
 

@@ -1,6 +1,6 @@
 name: office_avoid
 description: >
-  The ESP robot-control paper's obstacle-avoidance scenario: eight robots, four red and four green, in the office floor's corridors (worlds/maps/office.yaml), no waypoints. Fitness: task fleet_avoid (docs/scenarios_r8.md).
+  The ESP robots paper's obstacle-avoidance scenario: eight robots, four red and four green, in the office floor's corridors (worlds/maps/office.yaml), no waypoints. Fitness: task fleet_avoid (docs/scenarios_r8.md).
 map: ../maps/office.yaml
 control_dt: 1.0
 randomise: {position: 0.5, heading: 30}

@@ -1,6 +1,6 @@
 name: office_mutualism
 description: >
-  The ESP robot-control paper's mutualistic interaction: both teams gain from the company of the other colour. Fitness: task fleet_mutualism.
+  The ESP robots paper's mutualistic interaction: both teams gain from the company of the other colour. Fitness: task fleet_mutualism.
 map: ../maps/office.yaml
 control_dt: 1.0
 randomise: {position: 0.5, heading: 30}

@@ -1,6 +1,6 @@
 name: office_parasitism
 description: >
-  The ESP robot-control paper's parasitic interaction: red hosts seek their six goals (green waypoints); green parasites gain by staying near them, at the hosts' cost. Fitness: task fleet_parasitism.
+  The ESP robots paper's parasitic interaction: red hosts seek their six goals (green waypoints); green parasites gain by staying near them, at the hosts' cost. Fitness: task fleet_parasitism.
 map: ../maps/office.yaml
 control_dt: 1.0
 randomise: {position: 0.5, heading: 30}

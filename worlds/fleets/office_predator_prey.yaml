@@ -1,6 +1,6 @@
 name: office_predator_prey
 description: >
-  The ESP robot-control paper's predator-prey interaction: red robots hunt, green ones evade; no waypoints. Fitness: task fleet_predator_prey.
+  The ESP robots paper's predator-prey interaction: red robots hunt, green ones evade; no waypoints. Fitness: task fleet_predator_prey.
 map: ../maps/office.yaml
 control_dt: 1.0
 randomise: {position: 0.5, heading: 30}

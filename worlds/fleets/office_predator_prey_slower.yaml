@@ -1,6 +1,6 @@
 name: office_predator_prey_slower
 description: >
-  The ESP robot-control paper's predator-prey interaction with one team slightly slower (the paper's diverse-group variant): the red predators' top speed is 0.4 m/s instead of 0.5. Fitness: task fleet_predator_prey.
+  The ESP robots paper's predator-prey interaction with one team slightly slower (the paper's diverse-group variant): the red predators' top speed is 0.4 m/s instead of 0.5. Fitness: task fleet_predator_prey.
 map: ../maps/office.yaml
 control_dt: 1.0
 randomise: {position: 0.5, heading: 30}

@@ -1,6 +1,6 @@
 name: office_team_waypoints
 description: >
-  The ESP robot-control paper's team waypoint seeking: the same twelve goals, each needing two robots of the team (two of them three). Fitness: task fleet_team_waypoints.
+  The ESP robots paper's team waypoint seeking: the same twelve goals, each needing two robots of the team (two of them three). Fitness: task fleet_team_waypoints.
 map: ../maps/office.yaml
 control_dt: 1.0
 randomise: {position: 0.5, heading: 30}

@@ -1,6 +1,6 @@
 name: office_waypoints
 description: >
-  The ESP robot-control paper's individual waypoint seeking: six goals per team (a waypoint is a goal of the other colour), each satisfied by one visit. Fitness: task fleet_waypoints.
+  The ESP robots paper's individual waypoint seeking: six goals per team (a waypoint is a goal of the other colour), each satisfied by one visit. Fitness: task fleet_waypoints.
 map: ../maps/office.yaml
 control_dt: 1.0
 randomise: {position: 0.5, heading: 30}

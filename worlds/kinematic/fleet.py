@@ -117,9 +117,22 @@ def fleet_sense(pose: np.ndarray, vel: np.ndarray, alive: np.ndarray, bot: np.nd
                 solid: np.ndarray, res: float, ox: float, oy: float, speed: np.ndarray,
                 laser: np.ndarray, team_r: np.ndarray, opp_r: np.ndarray, team_w: np.ndarray,
                 opp_w: np.ndarray) -> None:
-    """Every robot's readings; a sector with nothing in it reads ``sector_range``."""
+    """Every robot's readings; a sector with nothing in it reads ``sector_range``.
+
+    Line of sight between two robots is symmetric: each pair is traversed once per step.
+    """
     n_robots = pose.shape[1]
+    seen = np.empty((n_robots, n_robots), np.float64)  # distance if in sight, else -1
     for p in range(pose.shape[0]):
+        for k in range(n_robots):
+            seen[k, k] = -1.0
+            for j in range(k + 1, n_robots):
+                dx, dy = pose[p, j, 0] - pose[p, k, 0], pose[p, j, 1] - pose[p, k, 1]
+                dist = math.sqrt(dx * dx + dy * dy)
+                clear = dist <= sector_range and cast(
+                    solid, res, ox, oy, pose[p, k, 0], pose[p, k, 1], dx / dist, dy / dist,
+                    dist) >= dist
+                seen[k, j] = seen[j, k] = dist if clear else -1.0
         for k in range(n_robots):
             x, y, h = pose[p, k, 0], pose[p, k, 1], pose[p, k, 2]
             speed[p, k, 0] = vel[p, k, SPEED]
@@ -135,15 +148,11 @@ def fleet_sense(pose: np.ndarray, vel: np.ndarray, alive: np.ndarray, bot: np.nd
                 team_r[p, k, i] = opp_r[p, k, i] = sector_range
                 team_w[p, k, i] = opp_w[p, k, i] = sector_range
             for j in range(n_robots):
-                if j == k or not alive[p, j]:
+                if seen[k, j] < 0.0 or not alive[p, j]:
                     continue
                 dx, dy = pose[p, j, 0] - x, pose[p, j, 1] - y
-                dist = math.sqrt(dx * dx + dy * dy)
-                if dist > sector_range or cast(solid, res, ox, oy, x, y, dx / dist, dy / dist,
-                                               dist) < dist:
-                    continue
                 out = team_r if bot[j, BTEAM] == bot[k, BTEAM] else opp_r
-                _sectors(out, p, k, math.atan2(dy, dx) - h, dist, centres, half)
+                _sectors(out, p, k, math.atan2(dy, dx) - h, seen[k, j], centres, half)
             for w in range(wps.shape[0]):
                 if not active[p, w]:
                     continue

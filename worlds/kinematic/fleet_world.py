@@ -16,7 +16,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from evosub.worlds.fleet import ACTUATORS, CHANNELS, TEAMS, FleetScene
-from evosub.worlds.kinematic.fleet import BTEAM, BTOP, fleet_move, fleet_sense, fleet_waypoints
+from evosub.worlds.kinematic.fleet import BTOP, fleet_move, fleet_sense, fleet_waypoints
 from evosub.worlds.kinematic.grid import disc_hits
 
 Seed = int | np.random.SeedSequence

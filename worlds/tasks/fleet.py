@@ -1,4 +1,4 @@
-"""The six scenarios of the ESP robot-control paper as per-robot fitness (docs/scenarios_r8.md).
+"""The six scenarios of the ESP robots paper as per-robot fitness (docs/scenarios_r8.md).
 
 The paper names its scenarios — obstacle avoidance, individual and team waypoint seeking,
 predator-prey, mutualism, parasitism — but gives no fitness functions. Each here is a sum of a
@@ -86,8 +86,9 @@ class FleetTask(Task):
 
     def done(self) -> np.ndarray:
         """Every robot of the entry is dead: nothing can change any score."""
-        return ~self._alive.any(axis=-1) if self._alive.size else np.zeros(len(self._alive),
-                                                                           dtype=bool)
+        if not self._alive.size:
+            return np.zeros(len(self._alive), dtype=bool)
+        return np.asarray(~self._alive.any(axis=-1))
 
     def fitness(self) -> np.ndarray:
         """``(P, robots)``."""

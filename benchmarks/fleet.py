@@ -1,0 +1,75 @@
+"""Steps per second of the eight-robot office world (the ESP robots paper's set-up) on the
+kinematic engine, at batch 32 and batch 1.
+
+    python benchmarks/fleet.py [--steps 400] [--scene worlds/fleets/office_avoid.yaml]
+
+The robots are driven by a hand-set wall avoider (turn away from a close side, slow down when
+the way ahead is short) so that most live through the run — a world of
+wrecks senses but does not move, and would flatter the figure; those that crash stay as
+obstacles, as in evolution. Only ``World.step`` is timed, not the avoider; compilation is done
+before timing. The load average is printed beside the figures: the machine is shared.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import time
+from pathlib import Path
+
+import numpy as np
+
+from evosub.spec.fleets import load_fleet
+from evosub.worlds.kinematic.fleet_world import FleetWorld
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def measure(scene_path: Path, batch: int, steps: int, seed: int = 0) -> tuple[float, float]:
+    """``(entry steps per second, fraction alive at the end)``."""
+    scene, _ = load_fleet(scene_path)
+    rng = np.random.default_rng(seed)
+    with FleetWorld(scene, batch) as world:
+        obs = world.reset(list(range(batch)))
+        world.step(avoider(obs, rng))  # compile
+        obs = world.reset(list(range(batch)))
+        seconds = 0.0
+        for _ in range(steps):
+            command = avoider(obs, rng)
+            start = time.perf_counter()
+            obs = world.step(command)
+            seconds += time.perf_counter() - start
+        return steps * batch / seconds, float(world.events()["alive"].mean())
+
+
+def avoider(obs: dict[str, np.ndarray], rng: np.random.Generator) -> dict[str, np.ndarray]:
+    """Turn hard away from a close side, gently toward the roomier side; throttle by the way
+    ahead (the beams are -90 ... +90 degrees, index 3 straight ahead)."""
+    batch, robots = obs["laser"].shape[:2]
+    laser = obs["laser"] + rng.uniform(0, 0.01, obs["laser"].shape)  # break ties
+    right, left = laser[..., 0:3].min(axis=2), laser[..., 4:7].min(axis=2)
+    ahead = laser[..., 2:5].min(axis=2)
+    turn = np.where(right < 0.7, 4, np.where(left < 0.7, 0, np.where(
+        left - right > 0.3, 3, np.where(right - left > 0.3, 1, 2))))
+    turn = np.where((ahead < 1.5) & (turn == 2), 4, turn)
+    steering = np.eye(5)[turn]
+    throttle = np.eye(3)[np.where(ahead > 3.0, 2, np.where(ahead > 1.2, 1, 0))]
+    return {"steering": steering, "throttle": throttle, "memory": np.zeros((batch, robots, 2))}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--steps", type=int, default=400)
+    parser.add_argument("--scene", type=Path,
+                        default=ROOT / "worlds" / "fleets" / "office_avoid.yaml")
+    args = parser.parse_args()
+    print(f"load average before: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
+    for batch in (32, 1):
+        rate, alive = measure(args.scene, batch, args.steps if batch > 1 else 4 * args.steps)
+        print(f"batch {batch:3d}: {rate:9.0f} world steps/s = {8 * rate:9.0f} robot steps/s "
+              f"(one core; {alive:.0%} of robots alive at the end)")
+    print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
+
+
+if __name__ == "__main__":
+    main()
