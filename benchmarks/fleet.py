@@ -62,6 +62,8 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=400)
     parser.add_argument("--scene", type=Path,
                         default=ROOT / "worlds" / "fleets" / "office_avoid.yaml")
+    parser.add_argument("--plot", type=Path, default=None,
+                        help="also draw entry 0 of a batch-1 run of --steps steps here")
     args = parser.parse_args()
     print(f"load average before: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     for batch in (32, 1):
@@ -69,6 +71,29 @@ def main() -> None:
         print(f"batch {batch:3d}: {rate:9.0f} world steps/s = {8 * rate:9.0f} robot steps/s "
               f"(one core; {alive:.0%} of robots alive at the end)")
     print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
+    if args.plot is not None:
+        draw(args.scene, args.steps, args.plot)
+
+
+def draw(scene_path: Path, steps: int, path: Path, seed: int = 0) -> None:
+    """The hand-set avoider's episode in one entry, every robot's path (a look at the world)."""
+    from evosub.plots.fleet import plot_fleet  # matplotlib only when a picture is asked for
+
+    scene, _ = load_fleet(scene_path)
+    rng = np.random.default_rng(seed)
+    with FleetWorld(scene, 1) as world:
+        obs = world.reset([seed])
+        poses = [world.poses()[0]]
+        for _ in range(steps):
+            obs = world.step(avoider(obs, rng))
+            poses.append(world.poses()[0])
+        state = world.waypoints()
+        plot_fleet(scene, np.array(poses), world.events()["alive"][0], path,
+                   state["active"][0], state["visits"][0],
+                   title=f"{scene.name}: the hand-set avoider of benchmarks/fleet.py, {steps} "
+                         f"steps; {int(world.events()['alive'][0].sum())} of 8 alive "
+                         "(hollow: wrecks)")
+    print(f"wrote {path}")
 
 
 if __name__ == "__main__":
