@@ -42,8 +42,9 @@ def plot_fleet(scene: FleetScene, poses: np.ndarray, alive: np.ndarray, path: st
     for k, (team, _) in enumerate(scene.robots):
         colour = COLOURS[team]
         ax.plot(poses[:, k, 0], poses[:, k, 1], color=colour, lw=0.8, alpha=0.8)
-        ax.add_patch(Circle(poses[-1, k, :2], radius * 3, facecolor=colour if alive[k] else
-                            "none", edgecolor=colour, lw=1.5))
+        last = (float(poses[-1, k, 0]), float(poses[-1, k, 1]))
+        ax.add_patch(Circle(last, radius * 3, facecolor=colour if alive[k] else "none",
+                            edgecolor=colour, lw=1.5))
     handles = [plt.Line2D([], [], color=COLOURS[t], label=f"{t} team") for t in TEAMS]
     ax.legend(handles=handles, loc="upper right", fontsize=8)
     ax.set_xlim(x0, x1)
