@@ -29,7 +29,7 @@ WX, WY, WR, WTEAM, WNEEDS = 0, 1, 2, 3, 4
 def fleet_move(pose: np.ndarray, vel: np.ndarray, alive: np.ndarray, steer: np.ndarray,
                throttle: np.ndarray, bot: np.ndarray, turns: np.ndarray, speeds: np.ndarray,
                response: float, radius: float, dt: float, substeps: int, solid: np.ndarray,
-               res: float, ox: float, oy: float, collision: np.ndarray) -> None:
+               clear: np.ndarray, res: float, ox: float, oy: float, collision: np.ndarray) -> None:
     """Motors half-way (``response``) to the commanded turn and speed, then the hops."""
     n_robots = pose.shape[1]
     gap2 = (2.0 * radius) ** 2
@@ -51,7 +51,7 @@ def fleet_move(pose: np.ndarray, vel: np.ndarray, alive: np.ndarray, steer: np.n
                 hop = vel[p, k, SPEED] * dt / substeps
                 x = pose[p, k, 0] + hop * math.cos(pose[p, k, 2])
                 y = pose[p, k, 1] + hop * math.sin(pose[p, k, 2])
-                crashed = disc_hits(solid, res, ox, oy, x, y, radius)
+                crashed = disc_hits(solid, clear, res, ox, oy, x, y, radius)
                 for j in range(n_robots):
                     if j == k:
                         continue
@@ -114,12 +114,13 @@ def _sectors(out: np.ndarray, p: int, k: int, bearing: float, dist: float,
 def fleet_sense(pose: np.ndarray, vel: np.ndarray, alive: np.ndarray, bot: np.ndarray,
                 wps: np.ndarray, active: np.ndarray, beams: np.ndarray, laser_range: float,
                 centres: np.ndarray, half: float, sector_range: float, radius: float,
-                solid: np.ndarray, res: float, ox: float, oy: float, speed: np.ndarray,
-                laser: np.ndarray, team_r: np.ndarray, opp_r: np.ndarray, team_w: np.ndarray,
-                opp_w: np.ndarray) -> None:
+                solid: np.ndarray, clear: np.ndarray, res: float, ox: float, oy: float,
+                speed: np.ndarray, laser: np.ndarray, team_r: np.ndarray, opp_r: np.ndarray,
+                team_w: np.ndarray, opp_w: np.ndarray) -> None:
     """Every robot's readings; a sector with nothing in it reads ``sector_range``.
 
-    Line of sight between two robots is symmetric: each pair is traversed once per step.
+    Line of sight between two robots is symmetric: each pair is traversed once per step (and
+    not at all between two wrecks, which sense nobody that counts).
     """
     n_robots = pose.shape[1]
     seen = np.empty((n_robots, n_robots), np.float64)  # distance if in sight, else -1
@@ -129,16 +130,18 @@ def fleet_sense(pose: np.ndarray, vel: np.ndarray, alive: np.ndarray, bot: np.nd
             for j in range(k + 1, n_robots):
                 dx, dy = pose[p, j, 0] - pose[p, k, 0], pose[p, j, 1] - pose[p, k, 1]
                 dist = math.sqrt(dx * dx + dy * dy)
-                clear = dist <= sector_range and cast(
-                    solid, res, ox, oy, pose[p, k, 0], pose[p, k, 1], dx / dist, dy / dist,
-                    dist) >= dist
-                seen[k, j] = seen[j, k] = dist if clear else -1.0
+                if not (alive[p, j] or alive[p, k]) or dist > sector_range:
+                    seen[k, j] = seen[j, k] = -1.0
+                    continue
+                sight = cast(solid, clear, res, ox, oy, pose[p, k, 0], pose[p, k, 1], dx / dist,
+                             dy / dist, dist) >= dist
+                seen[k, j] = seen[j, k] = dist if sight else -1.0
         for k in range(n_robots):
             x, y, h = pose[p, k, 0], pose[p, k, 1], pose[p, k, 2]
             speed[p, k, 0] = vel[p, k, SPEED]
             for b in range(beams.shape[0]):
                 c, s = math.cos(h + beams[b]), math.sin(h + beams[b])
-                best = cast(solid, res, ox, oy, x, y, c, s, laser_range)
+                best = cast(solid, clear, res, ox, oy, x, y, c, s, laser_range)
                 for j in range(n_robots):
                     if j != k:
                         best = min(best, ray_disc(x, y, c, s, pose[p, j, 0], pose[p, j, 1],
@@ -159,7 +162,7 @@ def fleet_sense(pose: np.ndarray, vel: np.ndarray, alive: np.ndarray, bot: np.nd
                 dx, dy = wps[w, WX] - x, wps[w, WY] - y
                 dist = math.sqrt(dx * dx + dy * dy)
                 if dist > sector_range or (dist > 0.0 and cast(
-                        solid, res, ox, oy, x, y, dx / dist, dy / dist, dist) < dist):
+                        solid, clear, res, ox, oy, x, y, dx / dist, dy / dist, dist) < dist):
                     continue
                 out = team_w if wps[w, WTEAM] == bot[k, BTEAM] else opp_w
                 _sectors(out, p, k, math.atan2(dy, dx) - h, dist, centres, half)

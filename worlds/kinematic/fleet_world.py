@@ -17,7 +17,7 @@ import numpy as np
 
 from evosub.worlds.fleet import ACTUATORS, CHANNELS, TEAMS, FleetScene
 from evosub.worlds.kinematic.fleet import BTOP, fleet_move, fleet_sense, fleet_waypoints
-from evosub.worlds.kinematic.grid import disc_hits
+from evosub.worlds.kinematic.grid import clearance, disc_hits
 
 Seed = int | np.random.SeedSequence
 TRIES = 100
@@ -35,6 +35,7 @@ class FleetWorld:
         self.scene, self.batch = scene, batch
         grid = scene.grid.grid
         self._solid = np.ascontiguousarray(grid.solid)
+        self._clear = clearance(self._solid)
         self._res, (self._ox, self._oy) = grid.resolution, grid.origin
         v = scene.vehicle
         self._v = v
@@ -105,7 +106,7 @@ class FleetWorld:
 
     def _blocked(self, xy: np.ndarray, others: np.ndarray) -> bool:
         r = self._v.radius
-        if disc_hits(self._solid, self._res, self._ox, self._oy, xy[0], xy[1], r):
+        if disc_hits(self._solid, self._clear, self._res, self._ox, self._oy, xy[0], xy[1], r):
             return True
         return bool((np.hypot(*(others[:, :2] - xy).T) < 2 * r).any())
 
@@ -129,7 +130,8 @@ class FleetWorld:
                                 self._memory)
         fleet_move(self._pose, self._vel, self._alive, steer, throttle, self._bot, self._turns,
                    self._speeds, self._v.response, self._v.radius, self.scene.control_dt,
-                   self._substeps, self._solid, self._res, self._ox, self._oy, self._collision)
+                   self._substeps, self._solid, self._clear, self._res, self._ox, self._oy,
+                   self._collision)
         fleet_waypoints(self._pose, self._alive, self._bot, self._wps, self._active,
                         self._visited, self._reached, self._completed)
         self.steps += 1
@@ -141,9 +143,9 @@ class FleetWorld:
         v = self._v
         fleet_sense(self._pose, self._vel, self._alive, self._bot, self._wps, self._active,
                     BEAMS, v.laser_range, SECTORS, np.radians(v.sector_width) / 2,
-                    v.sector_range, v.radius, self._solid, self._res, self._ox, self._oy,
-                    out["speed"], out["laser"], out["team_robots"], out["opponent_robots"],
-                    out["team_waypoints"], out["opponent_waypoints"])
+                    v.sector_range, v.radius, self._solid, self._clear, self._res, self._ox,
+                    self._oy, out["speed"], out["laser"], out["team_robots"],
+                    out["opponent_robots"], out["team_waypoints"], out["opponent_waypoints"])
         out["memory"] = self._memory.copy()
         self._obs = out
         return {k: a.copy() for k, a in out.items()}
