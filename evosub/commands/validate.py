@@ -18,6 +18,7 @@ from evosub.errors import SpecError
 from evosub.robots.model import RobotModel
 from evosub.run.checks import check_runnable
 from evosub.spec.experiment import ExperimentSpec, check_experiment
+from evosub.spec.fleets import load_fleet
 from evosub.spec.reader import compose, load, read_text
 from evosub.spec.roles import load_roles_experiment
 from evosub.spec.scenes import load_scene
@@ -53,6 +54,8 @@ def _check_roles(path: Path) -> None:
     experiment = load_roles_experiment(path)
     for role in experiment.roles.values():
         check_runnable(role)
+def _check_fleet(path: Path) -> None:
+    load_fleet(path)
 
 
 def _check_robot(path: Path) -> None:
@@ -63,6 +66,7 @@ def _check_robot(path: Path) -> None:
 KINDS: dict[str, tuple[str, Callable[[Path], None]]] = {
     "roles": ("co-evolution experiment", _check_roles),
     "arena": ("world", _check_scene),
+    "teams": ("fleet world", _check_fleet),
     "architecture": ("experiment", _check_experiment),
     "max_speed": ("robot model", _check_robot),
     "experiment": ("study", _check_study),
