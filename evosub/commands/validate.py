@@ -54,6 +54,8 @@ def _check_roles(path: Path) -> None:
     experiment = load_roles_experiment(path)
     for role in experiment.roles.values():
         check_runnable(role)
+
+
 def _check_fleet(path: Path) -> None:
     load_fleet(path)
 
