@@ -18,12 +18,14 @@ from typing import Literal
 import numpy as np
 
 SENSOR_WIDTHS: Mapping[str, int] = MappingProxyType(
-    {"ir": 8, "light": 8, "floor": 1, "battery": 1, "barrier": 1, "gripper_state": 2}
+    {"ir": 8, "light": 8, "floor": 1, "battery": 1, "barrier": 1, "gripper_state": 2,
+     "goal": 2, "goal_reached": 1, "touch": 1}
 )
 """Sensor channels the simulator provides, each in [0, 1]."""
 
 SIGNAL_WIDTHS: Mapping[str, int] = MappingProxyType(
-    {"identify.object_class": 2, "avoid.performance": 1, "identify.performance": 1}
+    {"identify.object_class": 2, "avoid.performance": 1, "identify.performance": 1,
+     "switch.choice": 1}
 )
 """Widths of the stock modules' signals, so readers can size their networks before the
 architecture is assembled (a Controller re-checks them against the emitters)."""

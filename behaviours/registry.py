@@ -19,6 +19,12 @@ from evosub.behaviours.gen_motion import (
     StraightGenerator,
 )
 from evosub.behaviours.gen_plastic import PlasticGenerator
+from evosub.behaviours.gen_switching import (
+    GoalApproachGenerator,
+    MLPGenerator,
+    QLearner,
+    SwitchNetwork,
+)
 from evosub.behaviours.generators import (
     ConstantGenerator,
     FreezeGenerator,
@@ -43,6 +49,10 @@ STOCK_GENERATORS: Registry[type[Generator]] = Registry(
         "identify_learner": IdentifyLearner,
         "grasp_fsm": GraspFSM,
         "release_fsm": ReleaseFSM,
+        "mlp": MLPGenerator,
+        "goal_approach": GoalApproachGenerator,
+        "switch94": SwitchNetwork,
+        "q_learning": QLearner,
     },
     base=Generator,
 )

@@ -22,6 +22,7 @@ from evosub.registry import Registry, unknown_name_hint
 from evosub.worlds.pole import PoleConfig, PoleWorld
 from evosub.worlds.protocol import World
 from evosub.worlds.scene import SceneSpec
+from evosub.worlds.scripted import GOAL_CHANNELS, ScriptedWorld
 
 WorldSpec: TypeAlias = SceneSpec | PoleConfig
 
@@ -46,10 +47,20 @@ def interface(spec: WorldSpec) -> tuple[dict[str, int], tuple[str, ...]]:
 
     Every engine gives a scene the same channels: ``ir`` and ``light`` (one per IR sensor),
     ``floor``, ``battery``; ``camera`` (its sectors) when a robot carries one; ``barrier`` and
-    ``gripper_state`` with a gripper, which also adds the ``gripper`` actuator.
+    ``gripper_state`` with a gripper, which also adds the ``gripper`` actuator; ``goal``,
+    ``goal_reached`` and ``touch`` in a scene with goals or scripted robots
+    (:mod:`evosub.worlds.scripted`).
     """
     if isinstance(spec, PoleConfig):
         return {"pole": spec.n_obs}, ("force",)
+    channels, actuators = engine_interface(spec)
+    if spec.scripted:
+        channels.update(GOAL_CHANNELS)
+    return channels, actuators
+
+
+def engine_interface(spec: SceneSpec) -> tuple[dict[str, int], tuple[str, ...]]:
+    """What a scene engine itself reads and drives (:func:`interface` before any wrapper)."""
     counts = {r.model.ir.count for r in spec.robots}  # type: ignore[union-attr]
     if len(counts) > 1:
         raise ValueError("all robots of a world must have the same number of IR sensors")
@@ -72,4 +83,7 @@ def make_world(spec: WorldSpec, batch: int = 1, engine: str = DEFAULT_ENGINE) ->
         return PoleWorld(spec, batch)
     cls = ENGINES.resolve(engine)
     world: World = cls(spec, batch)
+    if spec.scripted:
+        channels, actuators = interface(spec)
+        return ScriptedWorld(world, spec, channels, actuators)  # type: ignore[return-value]
     return world

@@ -209,6 +209,62 @@ class StartNoise:
 
 
 @dataclass(frozen=True)
+class MotionSpec:
+    """A scripted robot: the world drives it, not the controller (the behaviour-switching
+    paper §4.4's two robots that "can only detect and avoid the walls of the fence").
+
+    ``rule: bounce`` drives straight at ``speed`` (a fraction of the model's top speed);
+    within ``clearance`` m of a wall of the arena's bounding box while heading into it, it
+    turns on the spot (``turn``: the wheels' fraction of top speed) to the heading
+    mirrored in that wall, as a billiard ball; after touching anything else (an obstacle, a
+    robot: it does not see them) it turns to the opposite heading. The rule reads the
+    pose and the contact flag only, never the IR, so it is the same in every engine
+    (:mod:`evosub.worlds.scripted`).
+    """
+
+    rule: Literal["bounce"] = "bounce"
+    speed: float = 0.5
+    turn: float = 0.5
+    clearance: float = 0.03
+
+    def __post_init__(self) -> None:
+        for name in ("speed", "turn"):
+            value = getattr(self, name)
+            if not 0 < value <= 1:
+                raise bad_value(name, value, "in (0, 1]: a fraction of the top speed")
+        if self.clearance < 0:
+            raise bad_value("clearance", self.clearance, ">= 0")
+
+
+@dataclass(frozen=True)
+class GoalSpec:
+    """A goal (the behaviour-switching paper's goal sources): reached when the controlled
+    robot's centre comes within ``radius`` m of it, and gone for the rest of the episode."""
+
+    position: Vec2
+    radius: float = 0.04
+
+    def __post_init__(self) -> None:
+        _positive(self, "radius")
+
+
+@dataclass(frozen=True)
+class GoalSensorSpec:
+    """The two approach sensors (the behaviour-switching paper §4.3: "one of them marking
+    goal source on the left-hand side, the other ... on the right-hand side"; of several
+    goals the nearest is the one sensed). A goal within ``ahead`` degrees of the heading
+    lights both; ``range`` m (``null``: any distance) is how far they see."""
+
+    range: float | None = None
+    ahead: float = 10.0
+
+    def __post_init__(self) -> None:
+        _positive(self, "range")
+        if not 0 <= self.ahead < 180:
+            raise bad_value("ahead", self.ahead, "in [0, 180) degrees")
+
+
+@dataclass(frozen=True)
 class RobotPlacement:
     """A robot: its model (a stock name, a YAML path, or inline), start pose, gripper.
 
@@ -216,7 +272,8 @@ class RobotPlacement:
     second stage); its keys override the module's geometry and speeds.
     ``camera: {}`` plugs the linear vision module on. ``constraint: line``
     keeps the robot on the line of its start heading, one motor driving both
-    wheels (the CTRNN paper §3): it moves back and forth and never turns.
+    wheels (the CTRNN paper §3): it moves back and forth and never turns. ``motion``
+    makes it a scripted moving obstacle (:class:`MotionSpec`) that no controller drives.
     """
 
     model: str | RobotModel
@@ -225,6 +282,7 @@ class RobotPlacement:
     gripper: GripperSpec | None = None
     camera: CameraSpec | None = None
     constraint: Literal["free", "line"] = "free"
+    motion: MotionSpec | None = None
 
 
 @dataclass(frozen=True)
@@ -238,6 +296,8 @@ class SceneSpec:
     lights: tuple[LightSource, ...] = ()
     zones: tuple[ZoneSpec, ...] = ()
     objects: tuple[ObjectSpec, ...] = ()
+    goals: tuple[GoalSpec, ...] = ()
+    goal_sensor: GoalSensorSpec = field(default_factory=GoalSensorSpec)
     control_dt: float = 0.1
     physics_dt: float = 0.05
     solver_iterations: int = 10
@@ -264,6 +324,15 @@ class SceneSpec:
         for i, name in enumerate(names):
             if name in names[:i]:
                 raise SpecValueError("zones", f"zone name {name!r} is used twice")
+        if self.robots[0].motion is not None:
+            raise SpecValueError("robots", "the first robot is the controlled one: it cannot "
+                                           "have a scripted 'motion'")
+
+    @property
+    def scripted(self) -> bool:
+        """Whether the world drives some robots itself or has goals (:mod:`~evosub.worlds.
+        scripted` then wraps the engine)."""
+        return bool(self.goals) or any(r.motion is not None for r in self.robots)
 
     @property
     def substeps(self) -> int:
@@ -340,6 +409,12 @@ def check_scene(scene: SceneSpec, models: list[RobotModel], source: Source) -> N
             raise source.error(("lights", i, "position"), "a light must be above the floor (z > 0)")
     _check_inside(scene, source)
     _check_apart(scene, models, source)
+    if scene.arena.bounds() is None:
+        for i, placement in enumerate(scene.robots):
+            if placement.motion is not None:
+                raise source.error(("robots", i, "motion"), "a scripted robot bounces off the "
+                                   "arena's walls: this scene has none (expected arena.size "
+                                   "or arena.walls)")
 
 
 def _check_inside(scene: SceneSpec, source: Source) -> None:
@@ -354,6 +429,7 @@ def _check_inside(scene: SceneSpec, source: Source) -> None:
     placed += [(("objects", i, "position"), o.position) for i, o in enumerate(scene.objects)]
     placed += [(("zones", i, "position"), z.position) for i, z in enumerate(scene.zones)]
     placed += [(("obstacles", i, "position"), o.position) for i, o in enumerate(scene.obstacles)]
+    placed += [(("goals", i, "position"), g.position) for i, g in enumerate(scene.goals)]
     for key, (x, y) in placed:
         if not (x0 <= x <= x1 and y0 <= y <= y1):
             raise source.error(key, f"({x}, {y}) is outside the arena (expected x in [{x0}, "
@@ -376,7 +452,10 @@ def _check_apart(scene: SceneSpec, models: list[RobotModel], source: Source) -> 
 
 __all__ = [
     "ArenaSpec",
+    "GoalSensorSpec",
+    "GoalSpec",
     "LightSource",
+    "MotionSpec",
     "ObjectSpec",
     "ObstacleSpec",
     "RobotPlacement",

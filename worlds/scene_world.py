@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from evosub.robots.model import RobotModel
-from evosub.worlds.engines import interface
+from evosub.worlds.engines import engine_interface
 from evosub.worlds.protocol import Seed
 from evosub.worlds.scene import SceneSpec
 from evosub.worlds.zones import ZoneTable
@@ -35,7 +35,7 @@ class SceneWorld:
         self.batch = batch
         self.models: list[RobotModel] = [r.model for r in scene.robots]  # type: ignore[misc]
         self.n_robots = len(self.models)
-        self.channels, self.actuators = interface(scene)
+        self.channels, self.actuators = engine_interface(scene)
         self.model = self.models[0]
         self.zones = ZoneTable.from_specs(scene.zones)
         shape = (batch, self.n_robots)

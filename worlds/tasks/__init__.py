@@ -18,6 +18,7 @@ from evosub.registry import Registry, UnknownNameError
 from evosub.worlds.tasks.balance import BalanceTask, SinglePoleTask
 from evosub.worlds.tasks.base import Bounds, Task, TaskError
 from evosub.worlds.tasks.coverage import CoverageGrid, CoverageTask
+from evosub.worlds.tasks.goals import GoalsTask, StraightAvoidTask
 from evosub.worlds.tasks.phi import (
     CollectTask,
     ObjectLedger,
@@ -33,11 +34,13 @@ __all__ = [
     "CollectTask",
     "CoverageGrid",
     "CoverageTask",
+    "GoalsTask",
     "ObjectLedger",
     "PhiTask",
     "RewardEndTask",
     "RewardTimeTask",
     "SinglePoleTask",
+    "StraightAvoidTask",
     "Task",
     "TaskError",
     "arena_bounds",
@@ -57,6 +60,8 @@ TASKS: Registry[type[Task]] = Registry(
         "reward_end": RewardEndTask,
         "single_pole": SinglePoleTask,
         "double_pole": BalanceTask,
+        "straight_avoid": StraightAvoidTask,
+        "goals": GoalsTask,
     },
     base=Task,
 )
