@@ -180,8 +180,8 @@ class QLearner(Generator):
     backward (the avoid module's wheel commands). Reward after each action: +1 on the step a
     goal is reached (``goal_reached``), −1 while touching an obstacle (``touch``), else 0
     (Definition 2.5). Update: ``Q(s,a) ← Q(s,a) + α [r + γ max_a' Q(s',a') − Q(s,a)]`` with
-    ``α`` = 0.3 (Table 2); ε-greedy choice from the entry's own stream. The table is kept for
-    the whole episode (it is what is learnt) and can be exported and imported.
+    ``α`` = 0.3 (Table 2); ε-greedy choice from the entry's own stream. The table is kept
+    across the trials of an epoch (it is what is learnt) and can be exported and imported.
     """
 
     stochastic = True
@@ -209,7 +209,10 @@ class QLearner(Generator):
         self._pending = np.zeros(batch, dtype=bool)
 
     def on_reset(self, mask: np.ndarray, scope: Scope) -> None:
-        self.q[mask] = np.broadcast_to(self.initial, self.q.shape)[mask]
+        """A new epoch starts from the initial (imported) table; a new trial of the same
+        epoch keeps what was learnt (the paper's robot learns over its learning epochs)."""
+        if scope == "epoch":
+            self.q[mask] = np.broadcast_to(self.initial, self.q.shape)[mask]
         self._pending[mask] = False
 
     def export_state(self) -> dict[str, np.ndarray]:
