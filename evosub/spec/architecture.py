@@ -22,7 +22,7 @@ import numpy as np
 from evosub.arbitration import ChannelError, Controller
 from evosub.behaviours import Module, build_module, module_factory
 from evosub.errors import Source, SpecError, SpecValueError, check_counts
-from evosub.registry import unknown_name_hint
+from evosub.registry import UnknownNameError, unknown_name_hint
 
 LinkState = Literal["present", "absent", "evolvable"]
 
@@ -189,6 +189,8 @@ def _checked_module(
         module.generator.gene_spec()  # gene ranges from the config (a CTRNN's tau_range …)
     except ChannelError as exc:
         raise source.error(where, str(exc)) from None
+    except UnknownNameError as exc:  # a generator class no registry has (a LookupError)
+        raise source.error((*where, "config") if spec.config else where, str(exc)) from None
     except CONFIG_ERRORS as exc:
         detail = f"unknown name {exc}" if isinstance(exc, KeyError) else str(exc)
         kind = "bad value" if isinstance(exc, ValueError | OverflowError) else "bad module config"
