@@ -1,0 +1,209 @@
+"""R9's reference figures (the behaviour-switching paper): curves, a replay, the RL comparison.
+
+    python benchmarks/seed001_r9.py curves runs/r9_avoid_10 runs/r9_switch ... --out docs/results/r9
+    python benchmarks/seed001_r9.py replay runs/r9_switch/seed-0 --out docs/results/r9
+    python benchmarks/seed001_r9.py rl runs/r9_switch/seed-0 --out docs/results/r9
+
+``curves``: the mean over a sweep's runs of the best and of the population's mean fitness per
+generation (the paper's figs. 5 and 7), and how many runs reach a fitness (2,000: every goal).
+``replay``: one pybullet episode of a champion among the moving obstacles (fig. 9): the
+robot's path coloured by the module driving the wheels, the moving robots' paths, the goals.
+``rl``: collisions and reward per learning epoch of 100 steps (fig. 10) — Q-learning during
+life (``experiments/r9_qlearning.yaml``) against the evolved switcher, in the same world,
+on the same seeds, over the same 8 trials of 500 steps (robot re-placed and goals back each
+trial); a collision is the step a contact starts, and the reward is the learner's (+1 at a
+goal, −1 per step touching).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.patches import Circle  # noqa: E402
+
+from evosub.commands.prepare import prepare_experiment  # noqa: E402
+from evosub.plots.figure import save_figure  # noqa: E402
+from evosub.plots.trajectory import draw_scene  # noqa: E402
+from evosub.run.champion import load_champion  # noqa: E402
+from evosub.worlds.engines import make_world  # noqa: E402
+from evosub.worlds.episode import play  # noqa: E402
+from evosub.worlds.tasks import GoalsTask  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+EPOCH = 100  # steps per learning epoch (fig. 10)
+
+
+def _metrics(run: Path) -> list[dict[str, float]]:
+    with (run / "metrics.csv").open() as f:
+        return [{k: float(v) for k, v in row.items() if k != "stage"} for row in csv.DictReader(f)]
+
+
+def curves(sweeps: list[Path], out: Path, reach: float) -> None:
+    """One panel per sweep: mean best and mean population fitness per generation."""
+    fig, axes = plt.subplots(1, len(sweeps), figsize=(5 * len(sweeps), 3.6), squeeze=False)
+    lines = []
+    for ax, sweep in zip(axes[0], sweeps):
+        runs = sorted(p for p in sweep.glob("seed-*") if (p / "metrics.csv").is_file())
+        rows = [_metrics(r) for r in runs]
+        n = min(len(r) for r in rows)
+        best = np.array([[g["best"] for g in r[:n]] for r in rows])
+        mean = np.array([[g["mean"] for g in r[:n]] for r in rows])
+        gens = np.arange(n)
+        ax.plot(gens, best.mean(0), label="mean of the best", color="#1f4e79")
+        ax.plot(gens, mean.mean(0), label="mean of the population mean", color="#c55a11")
+        if len(runs) > 1:
+            ax.fill_between(gens, best.min(0), best.max(0), color="#1f4e79", alpha=0.15, lw=0)
+        ax.set_title(f"{sweep.name}: {len(runs)} run(s)")
+        ax.set_xlabel("generation")
+        ax.set_ylabel("fitness")
+        ax.legend(fontsize=8)
+        champions = [json.loads((r / "champion.json").read_text()) for r in runs
+                     if (r / "champion.json").is_file()]
+        reached = int((best.max(1) >= reach).sum())
+        lines.append(f"{sweep.name}: {len(runs)} run(s) of {n} generations; final mean best "
+                     f"{best[:, -1].mean():.4g}, final mean population mean "
+                     f"{mean[:, -1].mean():.4g}; runs whose best reached {reach:g}: {reached}; "
+                     "champions (validation score): "
+                     + ", ".join(f"{c['fitness']:.4g}" for c in champions))
+    out.mkdir(parents=True, exist_ok=True)
+    save_figure(fig, out / "curves.png")
+    (out / "curves.txt").write_text("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
+def replay(run: Path, out: Path, seed: int, engine: str) -> None:
+    """A champion's episode with the moving robots' paths and the goals (fig. 9)."""
+    champion = load_champion(run)
+    setup = champion.setup
+    controller = champion.controller(batch=1)
+    scene = setup.world
+    task = GoalsTask(life=2250)
+    task.reset(1)
+    poses, winners = [], []
+    with make_world(scene, 1, engine) as world:
+        names = list(controller.names)
+
+        def record(t: int, obs: dict, commands: dict) -> None:
+            poses.append(world.all_poses()[0].copy())
+            winners.append(int(controller.info.winners[0, 0]))
+
+        plan = prepare_experiment(str(ROOT / "experiments" / "r9_switch.yaml")).plan()
+        play(world, controller, [seed], plan, task=task, on_step=record)
+        left = world.goals_left()[0]
+    xy = np.array(poses)
+    fig, ax = plt.subplots(figsize=(6, 6))
+    draw_scene(ax, scene)
+    for k, goal in enumerate(scene.goals):
+        ax.add_patch(Circle(goal.position, goal.radius, fill=left[k], color="#2e7d32",
+                            alpha=0.35 if left[k] else 0.9, lw=1.5))
+    colours = {"avoid": "#c62828", "approach": "#1565c0"}
+    w = np.array(winners)
+    for name, colour in colours.items():
+        if name in names:
+            on = w == names.index(name)
+            ax.scatter(xy[on, 0, 0], xy[on, 0, 1], s=2, color=colour, label=f"robot: {name}")
+    for k in range(1, xy.shape[1]):
+        ax.plot(xy[:, k, 0], xy[:, k, 1], color="#888888", lw=0.8, ls="--",
+                label="moving robots" if k == 1 else None)
+        ax.plot(*xy[-1, k, :2], "o", color="#555555", ms=6)
+    ax.plot(*xy[0, 0, :2], "k^", ms=7, label="start")
+    verdict = ("collision" if task.collided[0] else "deadlock" if task.deadlocked[0] else
+               f"{task.reached[0]} of {task.total[0]} goals")
+    ax.set_title(f"{run.parent.name}/{run.name} on {engine}, episode seed {seed}: "
+                 f"fitness {task.fitness()[0]:g} ({verdict}, {len(poses)} steps)", fontsize=9)
+    ax.set_aspect("equal")
+    ax.legend(fontsize=7, loc="upper right")
+    out.mkdir(parents=True, exist_ok=True)
+    save_figure(fig, out / f"replay_{run.parent.name}_{engine}.png")
+    print(f"{run}: {engine} seed {seed}: fitness {task.fitness()[0]:g} ({verdict})")
+
+
+def _per_epoch(world, policy, seeds: list[int], plan) -> tuple[np.ndarray, ...]:
+    """``(entries, epochs)`` collisions, reward and goals, epochs of :data:`EPOCH` steps."""
+    steps = plan.steps
+    hits, reward, goals = (np.zeros((len(seeds), steps)) for _ in range(3))
+    before = np.zeros(len(seeds), dtype=bool)
+
+    def record(t: int, obs: dict, commands: dict) -> None:
+        touch = obs["touch"][:, 0, 0] > 0.5
+        hits[:, t] = touch & ~before
+        goals[:, t] = obs["goal_reached"][:, 0, 0]
+        reward[:, t] = goals[:, t] - touch
+        before[:] = touch
+
+    play(world, policy, seeds, plan, on_step=record)
+    cut = (steps // EPOCH) * EPOCH
+    return tuple(a[:, :cut].reshape(len(seeds), -1, EPOCH).sum(2) for a in (hits, reward, goals))
+
+
+def rl(run: Path, out: Path, entries: int) -> None:
+    """Q-learning during life against the evolved switcher, per learning epoch (fig. 10)."""
+    learner = prepare_experiment(str(ROOT / "experiments" / "r9_qlearning.yaml"))
+    plan = learner.plan()
+    seeds = [1000 + i for i in range(entries)]
+    with learner.make_world(entries) as world:
+        rl_hits, rl_reward, rl_goals = _per_epoch(world, learner.make_controller(), seeds, plan)
+    champion = load_champion(run)
+    with make_world(champion.setup.world, entries, learner.spec.episode.engine) as world:
+        ev_hits, ev_reward, ev_goals = _per_epoch(world, champion.controller(batch=entries), seeds, plan)
+    epochs = np.arange(1, rl_hits.shape[1] + 1)
+    out.mkdir(parents=True, exist_ok=True)
+    with (out / "rl.csv").open("w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(["epoch", "q_collisions", "q_reward", "q_goals", "switch_collisions",
+                         "switch_reward", "switch_goals"])
+        for e in range(len(epochs)):
+            writer.writerow([e + 1, rl_hits[:, e].mean(), rl_reward[:, e].mean(),
+                             rl_goals[:, e].mean(), ev_hits[:, e].mean(),
+                             ev_reward[:, e].mean(), ev_goals[:, e].mean()])
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.6))
+    for ax, (q, s, what) in zip(axes, ((rl_hits, ev_hits, "collisions"),
+                                       (rl_reward, ev_reward, "reward"))):
+        ax.plot(epochs, q.mean(0), color="#c55a11", label="Q-learning during life")
+        ax.plot(epochs, s.mean(0), color="#1f4e79", label=f"evolved switcher ({run.parent.name})")
+        ax.set_xlabel(f"learning epoch ({EPOCH} steps)")
+        ax.set_ylabel(f"{what} per epoch (mean of {entries})")
+        ax.legend(fontsize=8)
+    save_figure(fig, out / "rl.png")
+    half = rl_hits.shape[1] // 2
+    print(f"Q-learning: collisions per epoch {rl_hits[:, :half].mean():.2f} (first half) -> "
+          f"{rl_hits[:, half:].mean():.2f} (second half); reward {rl_reward[:, :half].mean():.2f}"
+          f" -> {rl_reward[:, half:].mean():.2f}; goals per life {rl_goals.sum(1).mean():.1f}")
+    print(f"evolved switcher: collisions per epoch {ev_hits.mean():.2f}, reward "
+          f"{ev_reward.mean():.2f}; goals per life {ev_goals.sum(1).mean():.1f}")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="what", required=True)
+    c = sub.add_parser("curves")
+    c.add_argument("sweeps", nargs="+", type=Path)
+    c.add_argument("--reach", type=float, default=2000.0)
+    r = sub.add_parser("replay")
+    r.add_argument("run", type=Path)
+    r.add_argument("--seed", type=int, default=7)
+    r.add_argument("--engine", default="pybullet")
+    q = sub.add_parser("rl")
+    q.add_argument("run", type=Path)
+    q.add_argument("--entries", type=int, default=10)
+    for p in (c, r, q):
+        p.add_argument("--out", type=Path, default=ROOT / "docs" / "results" / "r9")
+    args = parser.parse_args()
+    if args.what == "curves":
+        curves(args.sweeps, args.out, args.reach)
+    elif args.what == "replay":
+        replay(args.run, args.out, args.seed, args.engine)
+    else:
+        rl(args.run, args.out, args.entries)
+
+
+if __name__ == "__main__":
+    main()
