@@ -138,7 +138,7 @@ class SwitchNetwork(Generator):
     def __init__(self, *, sides: Sequence[int] = (0, 0, 0, 1, 1, 1, 1, 0)) -> None:
         super().__init__()
         self.inputs = ("ir", "goal")
-        self.drives = {}
+        self.drives = dict[str, int]()  # it drives nothing: its output is a signal
         self.signals = {"choice": 1}
         self.sides = np.asarray(sides, dtype=int)
         if self.sides.shape != (8,) or not np.isin(self.sides, (0, 1)).all():

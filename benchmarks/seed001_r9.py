@@ -150,10 +150,12 @@ def rl(run: Path, out: Path, entries: int) -> None:
     plan = learner.plan()
     seeds = [1000 + i for i in range(entries)]
     with learner.make_world(entries) as world:
-        rl_hits, rl_reward, rl_goals = _per_epoch(world, learner.make_controller(), seeds, plan)
+        rl_hits, rl_reward, rl_goals = _per_epoch(world, learner.make_controller(), seeds,
+                                                  plan)
     champion = load_champion(run)
     with make_world(champion.setup.world, entries, learner.spec.episode.engine) as world:
-        ev_hits, ev_reward, ev_goals = _per_epoch(world, champion.controller(batch=entries), seeds, plan)
+        ev_hits, ev_reward, ev_goals = _per_epoch(world, champion.controller(batch=entries),
+                                                  seeds, plan)
     epochs = np.arange(1, rl_hits.shape[1] + 1)
     out.mkdir(parents=True, exist_ok=True)
     with (out / "rl.csv").open("w", newline="") as f:
@@ -168,7 +170,8 @@ def rl(run: Path, out: Path, entries: int) -> None:
     for ax, (q, s, what) in zip(axes, ((rl_hits, ev_hits, "collisions"),
                                        (rl_reward, ev_reward, "reward"))):
         ax.plot(epochs, q.mean(0), color="#c55a11", label="Q-learning during life")
-        ax.plot(epochs, s.mean(0), color="#1f4e79", label=f"evolved switcher ({run.parent.name})")
+        ax.plot(epochs, s.mean(0), color="#1f4e79",
+                label=f"evolved switcher ({run.parent.name})")
         ax.set_xlabel(f"learning epoch ({EPOCH} steps)")
         ax.set_ylabel(f"{what} per epoch (mean of {entries})")
         ax.legend(fontsize=8)

@@ -69,6 +69,7 @@ def test_the_switch_picks_the_module_that_drives_the_wheels():
     controller.set_parameters(generator_params={"switch": bits})
     controller.reset(p, [np.random.default_rng(i) for i in range(p)], scope="epoch")
     names = list(controller.names)
+    previous = np.zeros(p)
     for t in range(4):
         obs = {"ir": rng.random((p, 8)) * (rng.random((p, 8)) < 0.4),
                "goal": rng.integers(0, 2, (p, 2)).astype(float),

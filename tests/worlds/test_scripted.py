@@ -109,7 +109,7 @@ def test_a_goal_is_reached_once_and_is_gone(scene_file, engine):
         obs = world.reset([0, 1])
         assert obs["goal"][0, 0].tolist() == [1.0, 1.0]  # straight ahead: both sensors
         reached, left = [], []
-        for t in range(12):
+        for _ in range(12):
             wheels = np.zeros((2, 1, 2))
             wheels[0] = 0.5  # entry 0 drives to the goal 6 cm ahead; entry 1 stays
             obs = world.step({"wheels": wheels})
