@@ -46,12 +46,14 @@ def _metrics(run: Path) -> list[dict[str, float]]:
         return [{k: float(v) for k, v in row.items() if k != "stage"} for row in csv.DictReader(f)]
 
 
-def curves(sweeps: list[Path], out: Path, reach: float) -> None:
-    """One panel per sweep: mean best and mean population fitness per generation."""
+def curves(sweeps: list[Path], out: Path, reach: float, finished: bool = False) -> None:
+    """One panel per sweep: mean best and mean population fitness per generation, over the
+    runs that finished (``finished``: every run, cut to the shortest)."""
     fig, axes = plt.subplots(1, len(sweeps), figsize=(5 * len(sweeps), 3.6), squeeze=False)
     lines = []
     for ax, sweep in zip(axes[0], sweeps):
-        runs = sorted(p for p in sweep.glob("seed-*") if (p / "metrics.csv").is_file())
+        runs = sorted(p for p in sweep.glob("seed-*") if (p / "metrics.csv").is_file()
+                      and (finished or (p / "finished.json").is_file()))
         rows = [_metrics(r) for r in runs]
         n = min(len(r) for r in rows)
         best = np.array([[g["best"] for g in r[:n]] for r in rows])
@@ -190,6 +192,7 @@ def main() -> None:
     c = sub.add_parser("curves")
     c.add_argument("sweeps", nargs="+", type=Path)
     c.add_argument("--reach", type=float, default=2000.0)
+    c.add_argument("--unfinished", action="store_true", help="also runs that did not finish")
     r = sub.add_parser("replay")
     r.add_argument("run", type=Path)
     r.add_argument("--seed", type=int, default=7)
@@ -201,7 +204,7 @@ def main() -> None:
         p.add_argument("--out", type=Path, default=ROOT / "docs" / "results" / "r9")
     args = parser.parse_args()
     if args.what == "curves":
-        curves(args.sweeps, args.out, args.reach)
+        curves(args.sweeps, args.out, args.reach, args.unfinished)
     elif args.what == "replay":
         replay(args.run, args.out, args.seed, args.engine)
     else:
