@@ -104,8 +104,9 @@ def replay(run: Path, out: Path, seed: int, engine: str) -> None:
     fig, ax = plt.subplots(figsize=(6, 6))
     draw_scene(ax, scene)
     for k, goal in enumerate(scene.goals):
-        ax.add_patch(Circle(goal.position, goal.radius, fill=left[k], color="#2e7d32",
-                            alpha=0.35 if left[k] else 0.9, lw=1.5))
+        ax.add_patch(Circle(goal.position, goal.radius, fill=bool(left[k]), color="#2e7d32",
+                            alpha=0.35 if left[k] else 0.9, lw=1.5,
+                            label=None if k else "goals: filled left, ring reached"))
     colours = {"avoid": "#c62828", "approach": "#1565c0"}
     w = np.array(winners)
     for name, colour in colours.items():

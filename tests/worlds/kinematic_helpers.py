@@ -29,20 +29,26 @@ def free_poses(
     scene: SceneSpec, objects: np.ndarray, batch: int, rng: np.random.Generator,
     clearance: float = 0.002,
 ) -> np.ndarray:
-    """``(batch, 1, 3)`` poses of robot 0 clear of walls, obstacles and each entry's objects."""
+    """``(batch, robots, 3)`` poses clear of walls, obstacles, each entry's objects and each
+    other (a scene with moving robots has several)."""
     radius = scene.robots[0].model.radius  # type: ignore[union-attr]
     points = np.array([p for seg in scene.arena.segments() for p in seg])
     lo, hi = points.min(0), points.max(0)
-    out = []
+    out: list[list[tuple[float, float, float]]] = []
     while len(out) < batch:
-        xy = rng.uniform(lo, hi)
-        if overlaps_fixed(scene, xy[None], radius + clearance)[0]:
-            continue
-        near = objects[len(out), :, :2] - xy
-        if len(near) and (np.hypot(near[:, 0], near[:, 1]) < radius + 0.02).any():
-            continue
-        out.append((*xy, rng.uniform(-np.pi, np.pi)))
-    return np.array(out)[:, None, :]
+        entry: list[tuple[float, float, float]] = []
+        while len(entry) < len(scene.robots):
+            xy = rng.uniform(lo, hi)
+            if overlaps_fixed(scene, xy[None], radius + clearance)[0]:
+                continue
+            near = objects[len(out), :, :2] - xy
+            if len(near) and (np.hypot(near[:, 0], near[:, 1]) < radius + 0.02).any():
+                continue
+            if any(np.hypot(x - xy[0], y - xy[1]) < 2 * radius + 0.01 for x, y, _ in entry):
+                continue
+            entry.append((*xy, rng.uniform(-np.pi, np.pi)))
+        out.append(entry)
+    return np.array(out)
 
 
 def noiseless(scene: SceneSpec) -> SceneSpec:
