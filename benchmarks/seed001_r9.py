@@ -46,7 +46,8 @@ def _metrics(run: Path) -> list[dict[str, float]]:
         return [{k: float(v) for k, v in row.items() if k != "stage"} for row in csv.DictReader(f)]
 
 
-def curves(sweeps: list[Path], out: Path, reach: float, finished: bool = False) -> None:
+def curves(sweeps: list[Path], out: Path, reach: float, finished: bool = False,
+           name: str = "curves") -> None:
     """One panel per sweep: mean best and mean population fitness per generation, over the
     runs that finished (``finished``: every run, cut to the shortest)."""
     fig, axes = plt.subplots(1, len(sweeps), figsize=(5 * len(sweeps), 3.6), squeeze=False)
@@ -76,8 +77,8 @@ def curves(sweeps: list[Path], out: Path, reach: float, finished: bool = False) 
                      "champions (validation score): "
                      + ", ".join(f"{c['fitness']:.4g}" for c in champions))
     out.mkdir(parents=True, exist_ok=True)
-    save_figure(fig, out / "curves.png")
-    (out / "curves.txt").write_text("\n".join(lines) + "\n")
+    save_figure(fig, out / f"{name}.png")
+    (out / f"{name}.txt").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 
 
@@ -194,6 +195,7 @@ def main() -> None:
     c.add_argument("sweeps", nargs="+", type=Path)
     c.add_argument("--reach", type=float, default=2000.0)
     c.add_argument("--unfinished", action="store_true", help="also runs that did not finish")
+    c.add_argument("--name", default="curves", help="the figure's file name, without .png")
     r = sub.add_parser("replay")
     r.add_argument("run", type=Path)
     r.add_argument("--seed", type=int, default=7)
@@ -205,7 +207,7 @@ def main() -> None:
         p.add_argument("--out", type=Path, default=ROOT / "docs" / "results" / "r9")
     args = parser.parse_args()
     if args.what == "curves":
-        curves(args.sweeps, args.out, args.reach, args.unfinished)
+        curves(args.sweeps, args.out, args.reach, args.unfinished, args.name)
     elif args.what == "replay":
         replay(args.run, args.out, args.seed, args.engine)
     else:
