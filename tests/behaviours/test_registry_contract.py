@@ -54,10 +54,18 @@ def generator_module(name: str) -> Module:
                   activation_params=[10.0])
 
 
+GOAL_WIDTHS = {"goal": 2, "goal_reached": 1, "touch": 1}
+"""The behaviour-switching world's channels, streamed apart so WIDTHS' stream (pinned) is
+unchanged."""
+
+
 def run(module: Module, steps: int = 80) -> list:
     module.reset(P, [np.random.default_rng(s) for s in range(P)])
     out = []
-    for obs in input_stream(3, WIDTHS, p=P, steps=steps):
+    streams = zip(input_stream(3, WIDTHS, p=P, steps=steps),
+                  input_stream(4, GOAL_WIDTHS, p=P, steps=steps), strict=True)
+    for base, goal in streams:
+        obs = {**base, **{k: np.round(v) for k, v in goal.items()}}  # these are 0 or 1
         level, commands, signals = module.step({k: obs[k] for k in module.channels})
         out.append((level.copy(), {k: v.copy() for k, v in {**commands, **signals}.items()}))
     return out
@@ -74,7 +82,7 @@ def check_contract(build: Callable[[], Module]) -> None:
             if k in RESOURCES:
                 assert ((v >= RESOURCES[k].low) & (v <= RESOURCES[k].high)).all(), k
     module = build()
-    sensors = {k: w for k, w in WIDTHS.items() if k in module.channels}
+    sensors = {k: w for k, w in {**WIDTHS, **GOAL_WIDTHS}.items() if k in module.channels}
     ctl = Controller([module], sensors=sensors, resources=module.drives or ("wheels",))
     ctl.reset(P, [np.random.default_rng(s) for s in range(P)])
     saved = json.loads(json.dumps(ctl.to_dict(entry=1)))
