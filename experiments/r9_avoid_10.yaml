@@ -5,7 +5,7 @@ description: >
   wheels; its fig. 2) in the environment with 10 obstacles. The fitness rewards going straight
   at full speed in free space and punishes each collision tenfold (§3.3). Population 40,
   40 generations, 1,500 steps (§3.3). `r9_avoid_4` is the same in the 4-obstacle
-  environment; its champion's weights are the fixed avoidance behaviour of `r9_switch`.
+  environment. This file's champion (seed 0) is the fixed avoidance behaviour of `r9_switch`.
 world: avoid_10
 episode:
   # Evolution on the kinematic engine; each validated generation's best is re-checked in
