@@ -17,7 +17,7 @@ import numpy as np
 
 from evosub.robots.model import RobotModel
 from evosub.worlds.contact import robot_contact
-from evosub.worlds.engines import interface
+from evosub.worlds.engines import engine_interface
 from evosub.worlds.protocol import Seed
 from evosub.worlds.scene import SceneSpec
 from evosub.worlds.zones import ZoneTable
@@ -36,7 +36,7 @@ class SceneWorld:
         self.batch = batch
         self.models: list[RobotModel] = [r.model for r in scene.robots]  # type: ignore[misc]
         self.n_robots = len(self.models)
-        self.channels, self.actuators = interface(scene)
+        self.channels, self.actuators = engine_interface(scene)
         self.model = self.models[0]
         self._radii = np.array([m.radius for m in self.models])
         self.zones = ZoneTable.from_specs(scene.zones)

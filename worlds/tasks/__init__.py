@@ -27,6 +27,7 @@ from evosub.worlds.tasks.fleet import (
     TeamWaypointTask,
     WaypointTask,
 )
+from evosub.worlds.tasks.goals import GoalsTask, StraightAvoidTask
 from evosub.worlds.tasks.phi import (
     CollectTask,
     ObjectLedger,
@@ -44,12 +45,14 @@ __all__ = [
     "CoverageGrid",
     "CoverageTask",
     "FleetTask",
+    "GoalsTask",
     "ObjectLedger",
     "PhiTask",
     "PursuitTask",
     "RewardEndTask",
     "RewardTimeTask",
     "SinglePoleTask",
+    "StraightAvoidTask",
     "Task",
     "TaskError",
     "arena_bounds",
@@ -77,6 +80,8 @@ TASKS: Registry[type[Task]] = Registry(
         "fleet_predator_prey": PredatorPreyTask,
         "fleet_mutualism": MutualismTask,
         "fleet_parasitism": ParasitismTask,
+        "straight_avoid": StraightAvoidTask,
+        "goals": GoalsTask,
     },
     base=Task,
 )
