@@ -18,6 +18,7 @@ from multiprocessing.connection import Connection
 from typing import Any, Protocol
 
 from evosub.errors import SpecError
+from evosub.faults import armed, reached
 from evosub.registry import Registry, unknown_name_hint
 from evosub.run.evaluate import Chunk, ChunkEvaluator, ChunkResult, Tick
 from evosub.run.setup import EvalSetup
@@ -93,7 +94,7 @@ def _worker_main(conn: Connection) -> None:
                     evaluator = ChunkEvaluator(payload)
                     conn.send(("ok", None))
                 elif kind == "eval" and evaluator is not None:
-                    conn.send(("ok", evaluator.evaluate(payload)))
+                    conn.send(("ok", evaluator.evaluate(payload, _fault_tick())))
                 else:
                     conn.send(("error", f"unexpected message {kind!r}"))
             except Exception:  # noqa: BLE001 - reported to the parent, which raises
@@ -102,6 +103,21 @@ def _worker_main(conn: Connection) -> None:
         if evaluator is not None:
             evaluator.close()
         conn.close()
+
+
+def _fault_tick() -> Tick | None:
+    """For the fault tests only (:mod:`evosub.faults`): a tick that reaches ``during:chunk``
+    once, after the chunk's first control step; ``None`` (no tick at all) when not armed."""
+    if not armed("during", "chunk"):
+        return None
+    first = [True]
+
+    def tick(done: float) -> None:
+        if first[0]:
+            first[0] = False
+            reached("during", "chunk")
+
+    return tick
 
 
 POLL_SECONDS = 0.1

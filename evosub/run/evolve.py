@@ -325,12 +325,14 @@ def evolve(experiment: Experiment, out: str | Path, workers: int = 1,
     if folder.path.exists() and not folder.path.is_dir():
         raise RunError(folder.path, "is a file (expected a folder for the run, or a new name)")
     if folder.exists() and not force:
-        raise RunError(folder.path, "already holds a run: resume it with `evosub resume "
-                                    f"{folder.path}`, or choose another --out (or --force)")
+        raise RunError(folder.path, "already holds a run (expected a new or empty folder): "
+                                    f"resume it with `evosub resume {folder.path}`, or choose "
+                                    "another --out (or --force)")
     with folder.lock():  # refuses while another process runs here, --force or not
         if folder.exists() and not force:  # another run started since the check above
             raise RunError(folder.path, "already holds a run (started just now by another "
-                                        "process); choose another --out")
+                                        "process; expected a new or empty folder): choose "
+                                        "another --out")
         if force:
             folder.clear()
         folder.write_spec(dump(portable(experiment)))
@@ -341,7 +343,8 @@ def evolve(experiment: Experiment, out: str | Path, workers: int = 1,
 def resume(out: str | Path, workers: int = 1, generations: int | None = None,
            progress: Progress | None = None, backend: str = "process",
            address: str | None = None) -> RunSummary:
-    """Continue the run in ``out`` from its newest good checkpoint.
+    """Continue the run in ``out`` from its newest good checkpoint (from its first generation
+    when it was killed before writing one: its ``spec.yaml`` and seed make it the same run).
 
     ``generations`` sets the budget of the stage in progress and of the stages after it; stages
     already finished keep theirs. The updated budget is written back to ``spec.yaml``.
@@ -356,9 +359,11 @@ def resume(out: str | Path, workers: int = 1, generations: int | None = None,
 def _resume(folder: RunFolder, experiment: Experiment, workers: int, generations: int | None,
             progress: Progress | None, backend: str, address: str | None) -> RunSummary:
     if folder.finished and generations is None:
-        raise RunError(folder.path, "already finished: nothing to resume (give a larger "
+        raise RunError(folder.path, "already finished: nothing to resume (expected a run "
+                                    "killed or stopped before its end, or a larger "
                                     "--generations to continue it)")
-    ckpt_stage = int(folder.load_checkpoint().meta.get("stage", 0))  # a bad one: stop here
+    started = folder.has_checkpoint()  # no checkpoint at all: killed before the first one
+    ckpt_stage = int(folder.load_checkpoint().meta.get("stage", 0)) if started else 0  # bad: stop
     folder.unmark_finished()
     if generations is not None:
         spec = experiment.spec
@@ -369,7 +374,11 @@ def _resume(folder: RunFolder, experiment: Experiment, workers: int, generations
         folder.write_spec(dump(experiment.spec))
     with _log_to(folder):
         run = Run(experiment, folder, workers, progress, backend, address)
-        run.restore()
+        if started:
+            run.restore()
+        else:  # spec.yaml is all the run left: it starts again, and seeds make it the same run
+            folder.remove_partial_writes()
+            logger.info("no checkpoint yet: starting the run from its first generation")
         return run.run()
 
 

@@ -151,8 +151,9 @@ class RunFolder:
                 fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
             except BlockingIOError:
                 raise RunError(self.path, "a run is in progress in this folder (its lock is "
-                                          "held by a live process); wait for it, or choose "
-                                          "another --out") from None
+                                          "held by a live process; expected a folder no live "
+                                          "run holds): wait for it, or choose another --out"
+                               ) from None
             yield
         finally:
             os.close(fd)
@@ -243,6 +244,10 @@ class RunFolder:
             if folder.is_dir():
                 for p in folder.glob(".*.tmp"):
                     p.unlink(missing_ok=True)
+
+    def has_checkpoint(self) -> bool:
+        """Whether any checkpoint was written (usable or not: :meth:`load_checkpoint` says)."""
+        return bool(self._indices())
 
     def _indices(self) -> list[int]:
         if not self.checkpoints.is_dir():

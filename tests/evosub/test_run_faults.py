@@ -137,3 +137,26 @@ def test_code_named_in_a_file_loads_only_from_an_allowed_package(tmp_path):
     allowed = one_line(cli("validate", str(experiment), "--allow-module", "sneaky", env=env))
     assert marker.exists() and "neither a Module subclass nor a Preset" in allowed
     assert time.monotonic() - start < 120
+
+
+def test_two_runs_started_at_once_into_one_folder_one_runs_and_one_refuses(tmp_path):
+    """No ``--force``, both processes started together: the folder's lock (and the check made
+    again under it) lets exactly one run; the other says so in one line, exit status 2."""
+    out = tmp_path / "same"
+    command = [*EVOSUB, "evolve", "recharge", "--out", str(out), *TINY]
+    procs = [subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                              text=True) for _ in range(2)]
+    done = []
+    for proc in procs:
+        stdout, stderr = proc.communicate(timeout=300)
+        done.append(subprocess.CompletedProcess(proc.args, proc.returncode, stdout, stderr))
+    winner = [d for d in done if d.returncode == 0]
+    loser = [d for d in done if d.returncode != 0]
+    assert len(winner) == len(loser) == 1, [(d.returncode, d.stderr) for d in done]
+    line = one_line(loser[0])
+    assert line.startswith(f"{out}: ") and (
+        "a run is in progress in this folder" in line or "already holds a run" in line), line
+    assert loser[0].stdout == ""
+    assert json.loads((out / "finished.json").read_text())["generations"] == 2
+    assert "champion (stage recharge)" in winner[0].stdout
+    assert cli("graph", str(out)).returncode == 0  # the winner's champion passes its checksum
