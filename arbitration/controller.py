@@ -127,7 +127,7 @@ class Controller:
                 if r not in self.resources:
                     raise ValueError(
                         f"module {m.name!r} drives {r!r}, which this body does not have "
-                        f"(resources: {', '.join(self.resources)})"
+                        f"(expected one of its resources: {', '.join(self.resources) or 'none'})"
                     )
                 self.drives[i, self.resources.index(r)] = True
         self.signal_widths = self._check_channels()
@@ -148,7 +148,8 @@ class Controller:
         for m in self.modules:
             for s, w in m.signals.items():
                 if s in self.sensors:
-                    raise ValueError(f"module {m.name!r} emits {s!r}, which is a sensor name")
+                    raise ValueError(f"module {m.name!r} emits {s!r}, which is a sensor name "
+                                     "(expected a signal name of its own)")
                 signals[s] = w
         available = {**self.sensors, **signals}
         for m in self.modules:
@@ -157,22 +158,23 @@ class Controller:
                 if name not in available:
                     raise ChannelError(
                         f"module {m.name!r} reads channel {name!r}, which no sensor or module "
-                        f"provides (sensors: {', '.join(self.sensors) or '-'}; signals: "
-                        f"{', '.join(signals) or '-'})",
+                        f"provides (expected a sensor: {', '.join(self.sensors) or '-'}; or a "
+                        f"signal: {', '.join(signals) or '-'})",
                         m.name,
                         name,
                     )
                 assumed = m.channel_widths.get(name)
                 if assumed is not None and assumed != available[name]:
                     raise ChannelError(
-                        f"module {m.name!r} expects channel {name!r} of width {assumed}, "
-                        f"but it has width {available[name]}",
+                        f"module {m.name!r} assumes channel {name!r} has width {assumed} "
+                        f"(expected its real width, {available[name]})",
                         m.name,
                         name,
                     )
                 if sl is not None and len(range(available[name])[sl]) == 0:
                     raise ChannelError(
-                        f"module {m.name!r}: {spec!r} selects nothing", m.name, name
+                        f"module {m.name!r}: {spec!r} selects nothing (expected a slice "
+                        f"within the channel's {available[name]} values)", m.name, name
                     )
         return signals
 

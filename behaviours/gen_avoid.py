@@ -53,6 +53,7 @@ class AvoidLearner(Generator):
     """
 
     stochastic = True
+    state_keys = ("weights",)
 
     def __init__(
         self,

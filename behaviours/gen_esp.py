@@ -62,9 +62,17 @@ def _activate(x: np.ndarray, kind: str) -> np.ndarray:
     return np.tanh(x)
 
 
+_HEAD_KEYS = ("name", "choices", "size")
+
+
 def _check_head(head: Mapping[str, Any]) -> dict[str, Any]:
+    unknown = sorted(set(head) - set(_HEAD_KEYS))
+    if unknown:
+        raise ValueError(f"ESP head {dict(head)}: unknown key {unknown[0]!r} (expected "
+                         "name, and choices or size)")
     if "name" not in head or ("choices" in head) == ("size" in head):
-        raise ValueError(f"ESP head {dict(head)} needs a name and either choices or size")
+        raise ValueError(f"ESP head {dict(head)} needs a name and either choices or size "
+                         "(expected {name: N, choices: [...]} or {name: N, size: K})")
     if "choices" in head:
         choices = [float(c) for c in head["choices"]]
         if not choices:

@@ -44,6 +44,7 @@ class IdentifyLearner(PhaseMachine):
     """
 
     phases = ("idle", "approach", "lower", "probe", "retract", "done")
+    state_keys = ("weights",)
     busy_phases = (APPROACH, LOWER, PROBE, RETRACT)
     spent_phases = (DONE,)
 

@@ -41,6 +41,7 @@ class AdaptiveWanderGenerator(Generator):
     """
 
     stochastic = True
+    state_keys = ("weights",)
 
     def __init__(
         self,

@@ -77,6 +77,10 @@ class Generator(Configurable):
     n_params: int = 0
     stochastic: bool = False
     """True if the generator draws random numbers; it then owns ``self.random``."""
+    state_keys: tuple[str, ...] | None = None
+    """The arrays :meth:`import_state` takes (a spec's ``pretrained`` keys): any other key is
+    refused rather than silently ignored. ``None``: not declared, and :meth:`import_state`
+    itself must refuse what it does not take (this base refuses everything)."""
 
     def __init__(self) -> None:
         self.drives = {}

@@ -26,6 +26,7 @@ from evosub.behaviours.generators import Generator
 from evosub.behaviours.latch import Latch
 from evosub.behaviours.module import Module
 from evosub.behaviours.registry import STOCK_GENERATORS, generator_class
+from evosub.errors import check_keyword_types
 from evosub.registry import Registry
 
 MODULE_KEYS = (
@@ -119,6 +120,7 @@ class Preset:
             for k, default in generator_keywords(gen_cls).items()
         }
         gen_kwargs = {k: v for k, v in gen_kwargs.items() if v is not inspect.Parameter.empty}
+        check_keyword_types(gen_cls, gen_kwargs, self.name)
         resolved.update(gen_kwargs)
         latch = None
         if self.latch is not None:
@@ -278,5 +280,7 @@ def build_module(type_name: str, /, **config: Any) -> Module:
         gen_config = gen.get("config", {})
         if not isinstance(gen_config, Mapping):
             raise TypeError(f"generator config must be a mapping, got {gen_config!r}")
-        config = {**config, "generator": generator_class(gen["class"])(**gen_config)}
+        cls = generator_class(gen["class"])
+        check_keyword_types(cls, gen_config, f"generator {gen['class']}")
+        config = {**config, "generator": cls(**gen_config)}
     return module_factory(type_name)(**config)

@@ -8,10 +8,10 @@ key the same way.
 
 from __future__ import annotations
 
-import inspect
 from collections.abc import Callable, Mapping
 from typing import Any, TypeVar
 
+from evosub.errors import check_keyword_types
 from evosub.registry import Registry, UnknownNameError
 
 T = TypeVar("T")
@@ -29,6 +29,9 @@ def lookup(registry: Registry[T], name: str, prefix: str = "") -> T:
         ValueError: the name is unknown (the message lists the known ones), or its class path
             does not import or names the wrong kind of object.
     """
+    if not isinstance(name, str):  # a mapping or a number where the name belongs
+        raise ValueError(f"{prefix}got {name!r} (expected a name: one of "
+                         f"{', '.join(sorted(registry))})")
     try:
         return registry.resolve(name)
     except (UnknownNameError, ImportError, TypeError) as exc:
@@ -36,15 +39,10 @@ def lookup(registry: Registry[T], name: str, prefix: str = "") -> T:
 
 
 def number_params(func: Callable[..., Any], params: Mapping[str, Any], what: str) -> None:
-    """Parameters annotated ``int`` or ``float`` hold numbers (``rate: lots`` is refused here,
-    saying what belongs, rather than as Python's ``could not convert string to float``)."""
-    signature = inspect.signature(func).parameters
-    for name, value in params.items():
-        if name not in signature:
-            continue
-        annotation = str(signature[name].annotation)
-        if annotation == "int" and (isinstance(value, bool) or not isinstance(value, int)):
-            raise ValueError(f"{what}: {name} is {value!r} (expected an integer)")
-        if annotation == "float" and (isinstance(value, bool)
-                                      or not isinstance(value, int | float)):
-            raise ValueError(f"{what}: {name} is {value!r} (expected a number)")
+    """Parameters annotated ``int``, ``float`` or ``bool`` hold one (``rate: lots`` is refused
+    here, saying what belongs, rather than as Python's ``could not convert string to float``):
+    :func:`evosub.errors.check_keyword_types`, as the :class:`ValueError` settings raise."""
+    try:
+        check_keyword_types(func, params, what)
+    except TypeError as exc:
+        raise ValueError(str(exc)) from None

@@ -63,7 +63,8 @@ def check_mutations(mutations: Sequence[Mapping[str, Any]]) -> list[dict[str, An
                 f"expected: {sorted(accepted)}"
             )
         if "rate" not in params:
-            raise ValueError(f"mutation #{i} ({kind}): missing 'rate'")
+            raise ValueError(f"mutation #{i} ({kind}): missing 'rate' (expected a probability "
+                             "in [0, 1])")
         _probe(operator, params, f"mutation #{i} ({kind})", mutation=True)
         out.append({"kind": kind, **params})
     return out

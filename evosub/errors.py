@@ -7,8 +7,10 @@ field's name and let the reader (``evosub.spec``) turn that into ``FILE:LINE: ke
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+import inspect
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
+from typing import Any
 
 KeyPath = tuple[str | int, ...]
 
@@ -79,6 +81,36 @@ def check_counts(obj: object, names: tuple[str, ...], low: int = 1) -> None:
         value = getattr(obj, name)
         if value is not None and not low <= value <= MAX_COUNT:
             raise bad_value(name, value, f"an integer from {low} to {MAX_COUNT}")
+
+
+_ANNOTATED = {"bool": "true or false", "int": "an integer", "float": "a number"}
+
+
+def check_keyword_types(func: Callable[..., Any], params: Mapping[str, Any], what: str) -> None:
+    """Keywords annotated ``bool``, ``int`` or ``float`` (``| None`` allowed) hold one: a config
+    handed to a constructor (``shared_motor: 7``, ``rate: lots``) is refused naming what belongs,
+    not taken as truthy or failing later as ``could not convert string to float``.
+
+    Raises:
+        TypeError: ``WHAT: NAME is VALUE (expected …)``.
+    """
+    signature = inspect.signature(func).parameters
+    for name, value in params.items():
+        if name not in signature:
+            continue
+        annotation = str(signature[name].annotation).replace(" ", "")
+        optional = annotation.endswith("|None")
+        kind = annotation.removesuffix("|None")
+        if kind not in _ANNOTATED or (optional and value is None):
+            continue
+        if kind == "bool":
+            ok = isinstance(value, bool)
+        elif kind == "int":
+            ok = isinstance(value, int) and not isinstance(value, bool)
+        else:
+            ok = isinstance(value, int | float) and not isinstance(value, bool)
+        if not ok:
+            raise TypeError(f"{what}: {name} is {value!r} (expected {_ANNOTATED[kind]})")
 
 
 def bad_value(field_name: str, value: object, expected: str) -> SpecValueError:

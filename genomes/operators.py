@@ -204,7 +204,8 @@ def uniform_replacement(
     """
     rate = _check_rate("uniform_replacement rate", rate)
     if per not in ("gene", "individual"):
-        raise ValueError(f"uniform_replacement per must be 'gene' or 'individual', got {per!r}")
+        raise ValueError(f"uniform_replacement per: got {per!r} (expected 'gene' or "
+                         "'individual')")
     out = _population(genes, layout)
     cols = _columns(layout, mask)
     n, m = out.shape[0], cols.size

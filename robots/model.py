@@ -50,7 +50,8 @@ class IRSpec:
 
     def __post_init__(self) -> None:
         if not self.angles:
-            raise SpecValueError("angles", "needs at least one sensor angle (degrees)")
+            raise SpecValueError("angles", "needs at least one sensor angle (expected a list "
+                                           "of angles in degrees)")
         _positive("range", self.range)
         _positive("exponent", self.exponent)
         if self.response is not None:
@@ -66,16 +67,17 @@ class IRSpec:
         gaps = [d for d, _ in table]
         readings = [r for _, r in table]
         if len(table) < 2 or gaps[0] != 0.0:
-            raise SpecValueError("response", "needs at least two [distance, reading] points, "
-                                             f"the first at distance 0, got {list(table)}")
+            raise SpecValueError("response", f"got {list(table)} (expected at least two "
+                                             "[distance, reading] points, the first at "
+                                             "distance 0)")
         if any(b <= a for a, b in zip(gaps, gaps[1:])):
-            raise SpecValueError("response", f"distances must rise, got {gaps}")
+            raise SpecValueError("response", f"got distances {gaps} (expected them rising)")
         if gaps[-1] > self.range:
             raise SpecValueError("response", f"the last distance {gaps[-1]} is beyond the "
-                                             f"range {self.range}")
+                                             f"range (expected at most {self.range})")
         if any(not 0.0 <= r <= 1.0 for r in readings) or readings[-1] != 0.0:
-            raise SpecValueError("response", f"readings must be in [0, 1] and end at 0, got "
-                                             f"{readings}")
+            raise SpecValueError("response", f"got readings {readings} (expected each in "
+                                             "[0, 1], the last 0)")
 
     @property
     def count(self) -> int:
@@ -144,7 +146,8 @@ class BatterySpec:
             raise bad_value("still", self.still, "in [0, 1)")
         if self.life_active > self.life_idle:
             raise SpecValueError(
-                "life_active", "must not exceed life_idle (moving drains at least as fast)"
+                "life_active", f"got {self.life_active} (expected at most life_idle, "
+                f"{self.life_idle}: moving drains at least as fast)"
             )
 
     def seconds_of_life(self, speed: float) -> float:
@@ -202,7 +205,7 @@ class CameraSpec:
             raise bad_value("pixels", self.pixels, ">= 1")
         if not 1 <= self.sectors <= self.pixels:
             raise SpecValueError(
-                "sectors", f"must be between 1 and the {self.pixels} pixels, got {self.sectors}"
+                "sectors", f"got {self.sectors} (expected from 1 to the {self.pixels} pixels)"
             )
         if not 0 < self.fov < 180:
             raise bad_value("fov", self.fov, "in (0, 180) degrees")
@@ -245,7 +248,8 @@ class RobotModel:
         for name in ("radius", "height", "max_speed", "axis", "mass"):
             _positive(name, getattr(self, name))
         if self.ir.height is not None and self.ir.height >= self.height:
-            raise SpecValueError("ir", f"ir.height must be below the body's height ({self.height})")
+            raise SpecValueError("ir", f"ir.height {self.ir.height} is not below the body "
+                                       f"(expected less than its height, {self.height})")
 
     @property
     def sensor_height(self) -> float:

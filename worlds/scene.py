@@ -38,7 +38,8 @@ class WallSegment:
 
     def __post_init__(self) -> None:
         if self.start == self.end:
-            raise SpecValueError("start", "a wall needs two different end points")
+            raise SpecValueError("start", "a wall needs two different end points (expected "
+                                          "from and to apart)")
 
 
 @dataclass(frozen=True)
@@ -90,9 +91,9 @@ class ObstacleSpec:
 
     def __post_init__(self) -> None:
         if self.shape == "box" and self.size is None:
-            raise SpecValueError("shape", "a box needs 'size: [x, y]'")
+            raise SpecValueError("shape", "a box needs 'size: [x, y]' (expected two lengths)")
         if self.shape == "cylinder" and self.radius is None:
-            raise SpecValueError("shape", "a cylinder needs 'radius'")
+            raise SpecValueError("shape", "a cylinder needs 'radius' (expected a length)")
         if self.size is not None and not (self.size[0] > 0 and self.size[1] > 0):
             raise bad_value("size", list(self.size), "two positive lengths")
         _positive(self, "radius", "height")
@@ -146,9 +147,10 @@ class ZoneSpec:
 
     def __post_init__(self) -> None:
         if self.shape == "circle" and self.radius is None:
-            raise SpecValueError("shape", "a circle zone needs 'radius'")
+            raise SpecValueError("shape", "a circle zone needs 'radius' (expected a length)")
         if self.shape == "rectangle" and self.size is None:
-            raise SpecValueError("shape", "a rectangle zone needs 'size: [x, y]'")
+            raise SpecValueError("shape", "a rectangle zone needs 'size: [x, y]' "
+                                          "(expected two lengths)")
         if self.size is not None and not (self.size[0] > 0 and self.size[1] > 0):
             raise bad_value("size", list(self.size), "two positive lengths")
         _positive(self, "radius")
@@ -247,13 +249,14 @@ class SceneSpec:
     def __post_init__(self) -> None:
         _positive(self, "control_dt", "physics_dt")
         if not self.robots:
-            raise SpecValueError("robots", "a world needs at least one robot")
+            raise SpecValueError("robots", "a world needs at least one robot (expected a list "
+                                           "of robots)")
         ratio = self.control_dt / self.physics_dt
         if abs(ratio - round(ratio)) > 1e-6 or round(ratio) < 1:
             raise SpecValueError(
                 "physics_dt",
                 f"control_dt ({self.control_dt}) must be a whole multiple of physics_dt "
-                f"({self.physics_dt})",
+                f"({self.physics_dt}) (expected control_dt / physics_dt an integer >= 1)",
             )
         if not 1 <= self.solver_iterations <= 1000:
             raise bad_value("solver_iterations", self.solver_iterations, "an integer from 1 to "
@@ -263,7 +266,8 @@ class SceneSpec:
         names = [z.name for z in self.zones]
         for i, name in enumerate(names):
             if name in names[:i]:
-                raise SpecValueError("zones", f"zone name {name!r} is used twice")
+                raise SpecValueError("zones", f"zone name {name!r} is used twice (expected "
+                                              "distinct names)")
 
     @property
     def substeps(self) -> int:
@@ -311,7 +315,8 @@ def check_scene(scene: SceneSpec, models: list[RobotModel], source: Source) -> N
             raise source.error(
                 ("robots", i, "pose"),
                 f"the robot (radius {model.radius} m) starts inside a wall or obstacle "
-                f"at ({placement.pose[0]}, {placement.pose[1]})",
+                f"at ({placement.pose[0]}, {placement.pose[1]}) (expected a pose at least its "
+                "radius clear of them)",
             )
     halves = [scene.arena.wall_thickness / 2] if scene.arena.segments() else []
     halves += [ob.half_thickness for ob in scene.obstacles]
@@ -334,10 +339,12 @@ def check_scene(scene: SceneSpec, models: list[RobotModel], source: Source) -> N
         )
     for i, obj in enumerate(scene.objects):
         if overlaps_fixed(scene, np.array([obj.position], dtype=float), obj.diameter / 2)[0]:
-            raise source.error(("objects", i, "position"), "the object starts inside a wall")
+            raise source.error(("objects", i, "position"), "the object starts inside a wall "
+                               "(expected a position clear of walls and obstacles)")
     for i, light in enumerate(scene.lights):
         if light.position[2] <= 0:
-            raise source.error(("lights", i, "position"), "a light must be above the floor (z > 0)")
+            raise source.error(("lights", i, "position"), f"got z = {light.position[2]} "
+                               "(expected a light above the floor: z > 0)")
     _check_inside(scene, source)
     _check_apart(scene, models, source)
 

@@ -130,13 +130,13 @@ def resolve_signal(controller: Controller, signal: str) -> str:
         if len(matches) != 1:
             raise ValueError(
                 f"signal {signal!r} names {len(matches)} of the architecture's signals "
-                f"({', '.join(names) or 'none'}); name one as <module>.<signal>"
+                f"(expected one of: {', '.join(names) or 'none'}, as <module>.<signal>)"
             )
         chosen = matches[0]
     if controller.signal_widths[chosen] != 1:
         raise ValueError(
-            f"signal {chosen!r} has width {controller.signal_widths[chosen]}; an actuator "
-            "driven by a signal takes one number"
+            f"signal {chosen!r} has width {controller.signal_widths[chosen]} (expected a "
+            "signal of width 1: an actuator driven by a signal takes one number)"
         )
     return chosen
 

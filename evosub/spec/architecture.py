@@ -88,7 +88,8 @@ class LinkEntry:
 
     def __post_init__(self) -> None:
         if self.source == self.target:
-            raise SpecValueError("target", "a module cannot inhibit itself")
+            raise SpecValueError("target", "a module cannot inhibit itself (expected another "
+                                           "module than from)")
 
 
 @dataclass(frozen=True)
@@ -106,11 +107,13 @@ class ArchitectureSpec:
 
     def __post_init__(self) -> None:
         if not self.modules:
-            raise SpecValueError("modules", "an architecture needs at least one module")
+            raise SpecValueError("modules", "an architecture needs at least one module (expected "
+                                            "a list of modules)")
         names = [m.label for m in self.modules]
         for i, name in enumerate(names):
             if name in names[:i]:
-                raise SpecValueError("modules", f"two modules are named {name!r}")
+                raise SpecValueError("modules", f"two modules are named {name!r} (expected "
+                                                f"distinct names: set name: on one)")
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -192,9 +195,10 @@ def _checked_module(
     except CONFIG_ERRORS as exc:
         detail = f"unknown name {exc}" if isinstance(exc, KeyError) else str(exc)
         kind = "bad value" if isinstance(exc, ValueError | OverflowError) else "bad module config"
+        if "expected" not in detail:  # the constructor said what it wanted, or this does
+            detail += f" (expected the parameters module type {spec.type!r} documents, in range)"
         raise source.error((*where, "config") if spec.config else where,
-                           f"{kind}: {detail} (expected the parameters module type "
-                           f"{spec.type!r} documents, in range)") from None
+                           f"{kind}: {detail}") from None
     return module
 
 
@@ -217,12 +221,18 @@ def build_controller(
         module = _checked_module(module_spec, actuators, source, where)
         _install_params(module, module_spec, source, where)
         if module_spec.pretrained is not None:
+            keys = module.generator.state_keys
+            for key in module_spec.pretrained:
+                if keys is not None and key not in keys:
+                    raise source.error((*where, "pretrained", key),
+                                       f"unknown key (expected one of: {', '.join(keys)})")
             try:
                 module.generator.import_state(
                     {k: np.asarray(v, dtype=float) for k, v in module_spec.pretrained.items()}
                 )
             except (KeyError, ValueError, TypeError, NotImplementedError) as exc:
-                message = f"cannot load this state: {exc}"
+                message = (f"cannot load this state: {exc} (expected the arrays this module's "
+                           "generator exports: `evosub pretrain` prints them)")
                 raise source.error((*where, "pretrained"), message) from None
         modules.append(module)
     present, _ = spec.link_states()
@@ -252,8 +262,8 @@ def _install_params(module: Module, spec: ModuleSpec, source: Source, where: tup
         if values.size != module.n_params:
             raise source.error(
                 (*where, "activation", "params"),
-                f"has {values.size} values, but this activation network needs "
-                f"{module.n_params} (one weight per input component"
+                f"got {values.size} values (expected {module.n_params}: one weight per input "
+                "component"
                 f"{', one for the previous activation' if spec.activation.recurrent else ''}"
                 ", then the bias)",
             )

@@ -92,7 +92,7 @@ class GenomeSpec:
         for key in ("activation_range", "generator_range"):
             low, high = getattr(self, key)
             if not low < high:
-                raise SpecValueError(key, f"needs low < high, got [{low}, {high}]")
+                raise bad_value(key, f"[{low}, {high}]", "[low, high] with low < high")
 
 
 @dataclass(frozen=True)
@@ -135,12 +135,11 @@ class ESPSpec:
                 raise bad_value(key, getattr(self, key), ">= 0")
         if self.elitism + self.outsiders >= self.population:
             raise SpecValueError("outsiders", f"elitism + outsiders ({self.elitism} + "
-                                 f"{self.outsiders}) must leave room for offspring in a "
-                                 f"population of {self.population}")
+                                 f"{self.outsiders}) leave no room for offspring (expected "
+                                 f"fewer than the population, {self.population})")
         for key in ("crossover_prob", "mutation_rate"):
             if not 0.0 <= getattr(self, key) <= 1.0:
-                raise SpecValueError(key, f"must be a probability in [0, 1], got "
-                                          f"{getattr(self, key)}")
+                raise bad_value(key, getattr(self, key), "a probability in [0, 1]")
         for key in ("mutation_scale", "outsider_scale", "init_scale"):
             if not getattr(self, key) > 0:
                 raise bad_value(key, getattr(self, key), "> 0")
@@ -205,7 +204,8 @@ class WorldsSpec:
                                  "names or files)")
         seen = [n for i, n in enumerate(self.names) if n in self.names[:i]]
         if seen:
-            raise SpecValueError("names", f"world {seen[0]!r} is listed twice")
+            raise SpecValueError("names", f"world {seen[0]!r} is listed twice (expected each "
+                                          "once)")
 
 
 @dataclass(frozen=True)
@@ -247,8 +247,8 @@ class EvolutionSpec:
 
     def __post_init__(self) -> None:
         if self.optimiser == "esp" and self.genome.encoding != "real":
-            raise SpecValueError("optimiser", "esp evolves real-valued weights: set "
-                                 "evolution.genome.encoding: real (it is "
+            raise SpecValueError("optimiser", "esp evolves real-valued weights (expected "
+                                 "evolution.genome.encoding: real; it is "
                                  f"{self.genome.encoding})")
         check_counts(self, ("population", "trials", "batch"))
         check_counts(self, ("generations",), low=0)
@@ -302,11 +302,13 @@ class StageSpec:
 
     def __post_init__(self) -> None:
         if not self.modules:
-            raise SpecValueError("modules", "a stage must add at least one module")
+            raise SpecValueError("modules", "a stage must add at least one module (expected a "
+                                            "list of module names)")
         if self.generations is not None and self.generations < 0:
             raise bad_value("generations", self.generations, ">= 0")
         if "." in self.name or "/" in self.name or not self.name:
-            raise SpecValueError("name", f"stage names are plain words, got {self.name!r}")
+            raise SpecValueError("name", f"got {self.name!r} (expected a plain word: stage names "
+                                         "name files)")
 
 
 def resolve_stages(

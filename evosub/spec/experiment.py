@@ -83,16 +83,17 @@ class EpisodeSpec:
             raise bad_value("seed", self.seed, "an integer >= 0: numpy seeds are non-negative")
         if self.trial_steps is not None:
             if len(self.trial_steps) != self.trials:
-                raise SpecValueError("trial_steps", f"needs one length per trial ({self.trials}), "
-                                     f"got {len(self.trial_steps)}")
+                raise SpecValueError("trial_steps", f"got {len(self.trial_steps)} lengths "
+                                     f"(expected one per trial: {self.trials})")
             if min(self.trial_steps) < 1:
-                raise SpecValueError("trial_steps", "every trial needs >= 1 step")
+                raise bad_value("trial_steps", list(self.trial_steps), "every length >= 1 step")
         if self.poison is not None:
             if self.reward is None:
-                raise SpecValueError("poison", "a poison schedule follows a reward schedule")
+                raise SpecValueError("poison", "a poison schedule follows a reward schedule "
+                                     "(expected episode.reward too)")
             if len(self.poison.zones) != len(self.reward.zones):
-                raise SpecValueError("poison", "needs one zone per reward zone "
-                                     f"({len(self.reward.zones)}), got {len(self.poison.zones)}")
+                raise SpecValueError("poison", f"got {len(self.poison.zones)} zones (expected one "
+                                     f"per reward zone: {len(self.reward.zones)})")
 
     def plan(self) -> TrialPlan:
         """The trials every epoch plays."""
@@ -149,7 +150,7 @@ class Experiment:
         names = [s.name for s in self.spec.stages]
         if name not in names:
             raise self.source.error(
-                ("stages",), f"unknown stage {name!r} (stages: {', '.join(names)})"
+                ("stages",), f"unknown stage {name!r} (expected one of: {', '.join(names)})"
             )
         return names.index(name)
 
@@ -231,13 +232,13 @@ def resolve_world(
     task = spec.task if task is None else task
     if task.world is not None:
         if ref != task.world:
-            raise source.error(key, f"task {task.name} brings its own world: set "
-                               f"{key[-1]}: {task.world} (got {ref!r})")
+            raise source.error(key, f"task {task.name} brings its own world: got {ref!r} "
+                               f"(expected {key[-1]}: {task.world})")
         return task.build(life=1).world_config()
     brought = _task_worlds()
     if ref in brought:
         raise source.error(key, f"world {ref!r} comes with the task(s) {', '.join(brought[ref])}, "
-                           f"not with task {task.name!r}: name a scene here")
+                           f"not with task {task.name!r} (expected a scene here)")
     candidate = base / ref if ref.endswith((".yaml", ".yml")) else None
     try:
         scene, models, scene_source = load_scene(
@@ -295,7 +296,8 @@ def _training_worlds(
     for i, stage in enumerate(spec.stages):
         if stage.world != spec.world:
             raise source.error(("stages", i, "world"), "a stage cannot have its own world when "
-                               "evolution.worlds lists the worlds every stage is evaluated in")
+                               "evolution.worlds lists the worlds every stage is evaluated in "
+                               "(expected no world: here)")
     out = []
     want = interface(world)
     for i, name in enumerate(spec.evolution.worlds.names):
@@ -320,4 +322,4 @@ def _check_zones(episode: EpisodeSpec, worlds: tuple[WorldSpec, ...], source: So
                 if name not in known:
                     raise source.error(("episode", key, "zones"), (
                         f"world {getattr(world, 'name', 'pole')!r} has no zone {name!r} "
-                        f"(zones: {', '.join(sorted(known)) or 'none'})"))
+                        f"(expected one of its zones: {', '.join(sorted(known)) or 'none'})"))

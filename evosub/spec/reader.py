@@ -51,7 +51,13 @@ _FLOAT_TEXT = re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]
     |\.(?:nan|NaN|NAN))$""", re.X)
 
 
-class Loader(yaml.SafeLoader):
+_SAFE_LOADER: type = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+"""LibYAML's parser when PyYAML has it: the same node tree, lines and tags as the pure-Python
+one (resolving stays in Python, with the resolvers below), ten times faster — ``validate``
+reads an experiment's scene and robot models too, and the fuzz suite reads thousands."""
+
+
+class Loader(_SAFE_LOADER):  # type: ignore[misc,valid-type]
     """PyYAML's safe loader, reading floats the way people write them.
 
     YAML 1.1's resolver takes ``1.0e+308`` for a number but ``1.0e308`` and ``1e5`` for
@@ -72,6 +78,9 @@ def _constructor() -> yaml.constructor.SafeConstructor:
     return yaml.constructor.SafeConstructor()
 
 
+_YAML_EXPECTED = "expected YAML: `key: value` lines, lists as [a, b] or `- item` lines"
+
+
 def compose(text: str, file: str) -> yaml.Node | None:
     """Parse YAML text into a node tree; syntax errors become :class:`SpecError`."""
     _check_brackets(text, file)
@@ -80,9 +89,10 @@ def compose(text: str, file: str) -> yaml.Node | None:
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line = mark.line + 1 if mark is not None else 1
-        raise SpecError(file, line, "", f"invalid YAML: {exc.problem}") from None
+        raise SpecError(file, line, "", f"invalid YAML: {exc.problem} ({_YAML_EXPECTED})"
+                        ) from None
     except yaml.YAMLError as exc:  # pragma: no cover - PyYAML always marks its errors
-        raise SpecError(file, 1, "", f"invalid YAML: {exc}") from None
+        raise SpecError(file, 1, "", f"invalid YAML: {exc} ({_YAML_EXPECTED})") from None
     except RecursionError:
         raise SpecError(file, 1, "", f"nested too deeply (expected at most {MAX_DEPTH} "
                         "levels)") from None

@@ -29,7 +29,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
 
-from evosub.errors import Source, SpecError, SpecValueError
+from evosub.errors import Source, SpecError, SpecValueError, bad_value
 from evosub.spec.experiment import Experiment, resolve_world
 from evosub.spec.reader import load
 from evosub.worlds.engines import ENGINES, unknown_engine
@@ -63,29 +63,33 @@ class StudySpec:
             raise SpecValueError("worlds", "needs at least one world (expected a list of scene "
                                  "names or files)")
         if len(set(self.worlds)) != len(self.worlds):
-            raise SpecValueError("worlds", "a world is listed twice")
+            raise SpecValueError("worlds", "a world is listed twice (expected each once)")
         if self.labels is not None:
             if len(self.labels) != len(self.worlds):
-                raise SpecValueError("labels", f"needs one label per world ({len(self.worlds)}), "
-                                     f"got {len(self.labels)}")
+                raise SpecValueError("labels", f"got {len(self.labels)} labels (expected one per "
+                                     f"world: {len(self.worlds)})")
             bad = [x for x in self.labels if not x or "/" in x or x.startswith(".")]
             if bad or len(set(self.labels)) != len(self.labels):
-                raise SpecValueError("labels", "labels are distinct plain words (they name run "
-                                     "folders)")
+                raise SpecValueError("labels", "got an empty, repeated or path-like label "
+                                     "(expected labels that are distinct plain words: they "
+                                     "name run folders)")
         taken = set(self.world_labels) & set(self.combined)
         if taken:
             raise SpecValueError("labels", f"label {sorted(taken)[0]!r} is also a combined "
-                                 "run's name")
+                                 "run's name (expected names apart from the combined runs')")
         if len(set(self.combined)) != len(self.combined):
-            raise SpecValueError("combined", "a combined run is listed twice")
+            raise SpecValueError("combined", "a combined run is listed twice (expected each "
+                                             "once)")
         if not self.single and not self.combined:
-            raise SpecValueError("combined", "a study with single: false needs combined runs")
+            raise SpecValueError("combined", "a study with single: false needs combined runs "
+                                             "(expected at least one)")
         if self.rounds < 1:
-            raise SpecValueError("rounds", f"must be >= 1, got {self.rounds}")
+            raise bad_value("rounds", self.rounds, "an integer >= 1")
         if self.held_out < 0:
-            raise SpecValueError("held_out", f"must be >= 0, got {self.held_out}")
+            raise bad_value("held_out", self.held_out, "an integer >= 0")
         if not self.test_engines:
-            raise SpecValueError("test_engines", "needs at least one engine")
+            raise SpecValueError("test_engines", "needs at least one engine (expected a list "
+                                 "of engine names)")
         for engine in self.test_engines:
             if engine not in ENGINES:
                 raise SpecValueError("test_engines", unknown_engine(engine))

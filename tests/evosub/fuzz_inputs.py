@@ -150,6 +150,20 @@ def variants(path: Path) -> list[Variant]:
     return out
 
 
+def place(variant: Variant, folder: Path) -> Path:
+    """Write ``variant`` into the new folder ``folder``, beside links to its source's sibling
+    YAML files, and return its path: a relative reference (a study's ``experiment:
+    coverage.yaml``) finds the shipped file, as it does from the shipped folder — never another
+    variant written before it."""
+    folder.mkdir(parents=True)
+    for sibling in variant.source.parent.iterdir():
+        if sibling.suffix in (".yaml", ".yml") and sibling != variant.source:
+            (folder / sibling.name).symlink_to(sibling)
+    path = folder / variant.source.name
+    path.write_bytes(variant.data)
+    return path
+
+
 @functools.cache
 def all_variants() -> tuple[Variant, ...]:
     return tuple(v for path in SHIPPED for v in variants(path))

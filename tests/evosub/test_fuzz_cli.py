@@ -8,12 +8,13 @@ change that leaves a valid file) or a single stderr line pointing into the file,
 within a time bound — and a variant that must be refused (NaN, a tag, an unknown key …) must be.
 
 ``make test`` runs a deterministic sample spread over every file and every kind of change; the
-whole sweep (thousands of variants) is ``-m slow``. A second check gives a sample to ``evosub
-evolve`` and asserts that a refused file leaves no run folder behind.
+whole sweep (thousands of variants, :mod:`fuzz_sweep`) is ``-m slow``. A second check gives a
+sample to ``evosub evolve`` and asserts that a refused file leaves no run folder behind.
 """
 
 from __future__ import annotations
 
+import json
 import random
 import re
 import subprocess
@@ -22,7 +23,8 @@ from collections import defaultdict
 from pathlib import Path
 
 import pytest
-from fuzz_inputs import SHIPPED, Variant, all_variants
+from fuzz_inputs import SHIPPED, Variant, all_variants, place
+from fuzz_sweep import sweep
 
 EVOSUB = [sys.executable, "-m", "evosub.cli"]
 TIMEOUT = 60.0  # seconds per variant: validate takes ~1 s idle; a hang or a run is a failure
@@ -57,8 +59,7 @@ def sample(variants: list[Variant], n: int) -> list[Variant]:
 
 def check(variant: Variant, tmp: Path, command: tuple[str, ...] = ("validate",)) -> str:
     """Run the CLI on one variant; return ``"ok"`` or ``"refused"``, or fail saying why."""
-    path = tmp / f"{variant.source.stem}.yaml"
-    path.write_bytes(variant.data)
+    path = place(variant, tmp / "variant")
     done = subprocess.run([*EVOSUB, *command, str(path)], capture_output=True, timeout=TIMEOUT)
     err = done.stderr.decode("utf-8", "replace")
     where = f"{variant.id}: exit {done.returncode}, stderr {err!r}"
@@ -69,6 +70,7 @@ def check(variant: Variant, tmp: Path, command: tuple[str, ...] = ("validate",))
     lines = err.splitlines()
     assert done.returncode == 2 and len(lines) == 1, where
     assert re.match(re.escape(str(path)) + r"(:\d+)?: \S", lines[0]), where
+    assert "expected" in lines[0], f"says nothing of what was expected: {where}"
     return "refused"
 
 
@@ -92,8 +94,7 @@ def test_a_refused_experiment_starts_no_run(variant, tmp_path):
     if "experiments" not in variant.source.parts:
         pytest.skip("only experiments are evolved")
     out = tmp_path / "run"
-    path = tmp_path / f"{variant.source.stem}.yaml"
-    path.write_bytes(variant.data)
+    path = place(variant, tmp_path / "variant")
     done = subprocess.run([*EVOSUB, "evolve", str(path), "--out", str(out)], capture_output=True,
                           timeout=TIMEOUT)
     err = done.stderr.decode("utf-8", "replace")
@@ -103,15 +104,14 @@ def test_a_refused_experiment_starts_no_run(variant, tmp_path):
 
 @pytest.mark.slow
 def test_every_variant_is_refused_in_one_line(tmp_path):
-    """The whole sweep; prints how many variants were tried and how many answered as promised."""
-    counts: dict[str, int] = defaultdict(int)
-    failures = []
-    for variant in all_variants():
-        try:
-            counts[check(variant, tmp_path)] += 1
-        except AssertionError as exc:
-            failures.append(str(exc).splitlines()[0])
-    tried = sum(counts.values()) + len(failures)
-    print(f"\n{tried} variants: {counts['refused']} refused in one line, {counts['ok']} valid, "
-          f"{len(failures)} broke the promise")
+    """The whole sweep, each variant in a forked CLI process (:mod:`fuzz_sweep`: thousands of
+    fresh interpreters take hours); prints how many variants were tried and how many answered
+    as promised. ``fuzz_sweep.py --shard K/N`` runs a part of it from the command line."""
+    log = tmp_path / "sweep.jsonl"
+    counts = sweep(0, 1, log, tmp_path)
+    broke = {k: n for k, n in counts.items() if k not in ("ok", "refused")}
+    print(f"\n{sum(counts.values())} variants: {counts.get('refused', 0)} refused in one line, "
+          f"{counts.get('ok', 0)} valid, {sum(broke.values())} broke the promise {broke}")
+    failures = [line for line in log.read_text().splitlines()
+                if json.loads(line)["outcome"] not in ("ok", "refused")]
     assert not failures, "\n".join(failures[:20])

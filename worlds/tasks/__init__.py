@@ -85,8 +85,8 @@ def task_params(name: str, params: Mapping[str, Any]) -> dict[str, Any]:
     unknown = sorted(set(params) - set(fields))
     if unknown:
         raise TaskError(
-            f"task {name!r} has no parameter(s) {', '.join(unknown)} "
-            f"(parameters: {', '.join(fields) or 'none'})"
+            f"task {name!r} has no parameter(s) {', '.join(unknown)} (expected "
+            f"{'one of: ' + ', '.join(fields) if fields else 'no parameters'})"
         )
     resolved: dict[str, Any] = {}
     for key, f in fields.items():
@@ -95,9 +95,9 @@ def task_params(name: str, params: Mapping[str, Any]) -> dict[str, Any]:
         if kind is float and isinstance(value, int) and not isinstance(value, bool):
             value = float(value)
         if kind in _TYPE_NAMES and type(value) is not kind:
-            raise TaskError(f"{name}.{key} must be {_TYPE_NAMES[kind]}, got {value!r}")
+            raise TaskError(f"{name}.{key}: got {value!r} (expected {_TYPE_NAMES[kind]})")
         if kind is float and not np.isfinite(value):
-            raise TaskError(f"{name}.{key} must be a finite number, got {value!r}")
+            raise TaskError(f"{name}.{key}: got {value!r} (expected a finite number)")
         resolved[key] = value
     make_task(name, resolved, life=1)  # the task's own range checks
     return resolved

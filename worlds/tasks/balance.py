@@ -52,15 +52,15 @@ class BalanceTask(Task):
     def __post_init__(self) -> None:
         super().__post_init__()
         if self.max_steps < 1:
-            raise TaskError(f"max_steps must be >= 1, got {self.max_steps}")
+            raise TaskError(f"max_steps: got {self.max_steps} (expected an integer >= 1)")
         if not self.initial_angle_spread_deg >= 0:
             raise TaskError(
-                f"initial_angle_spread_deg must be >= 0, got {self.initial_angle_spread_deg}"
+                f"initial_angle_spread_deg: got {self.initial_angle_spread_deg} (expected >= 0)"
             )
         if not self.mu_c >= 0:
-            raise TaskError(f"mu_c must be >= 0, got {self.mu_c}")
+            raise TaskError(f"mu_c: got {self.mu_c} (expected >= 0)")
         if not self.signal:
-            raise TaskError("signal must name a controller signal, e.g. brain.force")
+            raise TaskError("signal: empty (expected a controller signal, e.g. brain.force)")
         self._balanced = np.zeros(0)
         self._failed = np.zeros(0, dtype=bool)
 

@@ -100,7 +100,7 @@ class CoverageTask(Task):
     def __post_init__(self) -> None:
         super().__post_init__()
         if not self.cell > 0:
-            raise TaskError(f"coverage.cell must be > 0, got {self.cell}")
+            raise TaskError(f"coverage.cell: got {self.cell} (expected a length > 0)")
 
     def reset(self, batch: int, bounds: Bounds | None = None) -> None:
         super().reset(batch, bounds)

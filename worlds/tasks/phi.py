@@ -153,7 +153,7 @@ class CollectTask(PhiTask):
     def __post_init__(self) -> None:
         super().__post_init__()
         if self.settle < 0:
-            raise TaskError(f"settle must be >= 0, got {self.settle}")
+            raise TaskError(f"settle: got {self.settle} (expected an integer >= 0)")
         self._ledger = ObjectLedger(0, (-np.inf, -np.inf, np.inf, np.inf))
 
     def reset(self, batch: int, bounds: Bounds | None = None) -> None:
