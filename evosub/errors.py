@@ -8,6 +8,7 @@ field's name and let the reader (``evosub.spec``) turn that into ``FILE:LINE: ke
 from __future__ import annotations
 
 import inspect
+import numbers
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
@@ -98,17 +99,19 @@ def check_keyword_types(func: Callable[..., Any], params: Mapping[str, Any], wha
     for name, value in params.items():
         if name not in signature:
             continue
-        annotation = str(signature[name].annotation).replace(" ", "")
+        hint = signature[name].annotation  # a string under `from __future__ import annotations`
+        annotation = (hint.__name__ if isinstance(hint, type) else str(hint)).replace(" ", "")
         optional = annotation.endswith("|None")
         kind = annotation.removesuffix("|None")
         if kind not in _ANNOTATED or (optional and value is None):
             continue
+        flag = isinstance(value, bool) or type(value).__name__ in ("bool", "bool_")  # numpy
         if kind == "bool":
-            ok = isinstance(value, bool)
+            ok = flag
         elif kind == "int":
-            ok = isinstance(value, int) and not isinstance(value, bool)
+            ok = isinstance(value, numbers.Integral) and not flag
         else:
-            ok = isinstance(value, int | float) and not isinstance(value, bool)
+            ok = isinstance(value, numbers.Real) and not flag
         if not ok:
             raise TypeError(f"{what}: {name} is {value!r} (expected {_ANNOTATED[kind]})")
 

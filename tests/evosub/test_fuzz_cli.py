@@ -88,6 +88,25 @@ def test_a_malformed_file_is_refused_in_one_line(variant, tmp_path):
     check(variant, tmp_path)
 
 
+ONCE_ACCEPTED = (  # taken as valid before: a number as a flag, keys nobody read
+    "ctrnn_line:number for bool architecture.modules.0.config.generator.config.shared_motor",
+    "plastic_corridor:number for bool architecture.modules.0.config.generator.config."
+    "two_component",
+    "esp_double_pole:unknown key in architecture.modules.0.config.generator.config.heads.0",
+    "readapt_identify:unknown key in architecture.modules.2.pretrained",
+)
+
+
+@pytest.mark.parametrize("variant", [v for v in all_variants() if v.id in ONCE_ACCEPTED],
+                         ids=lambda v: v.id)
+def test_inputs_once_accepted_are_refused(variant, tmp_path):
+    assert variant.must_refuse and check(variant, tmp_path) == "refused"
+
+
+def test_the_once_accepted_inputs_are_still_variants():
+    assert {v.id for v in all_variants()} >= set(ONCE_ACCEPTED)
+
+
 @pytest.mark.parametrize("variant", [v for v in sample(all_variants(), 400)[SAMPLE::60]
                                      if v.must_refuse], ids=lambda v: v.id)
 def test_a_refused_experiment_starts_no_run(variant, tmp_path):
