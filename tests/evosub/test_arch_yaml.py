@@ -54,7 +54,7 @@ CASES = {
         ),
         7,
         "architecture.modules[0].activation.params",
-        "needs 10",
+        "got 2 values (expected 10",
     ),
     "bad config": (
         GOOD.replace("    - type: wander\n", "    - type: wander\n      config: {sped: 0.3}\n"),
