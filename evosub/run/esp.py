@@ -98,8 +98,9 @@ def weight_cap(module: ESPModule) -> float:
                          f"{sorted(bounds)} (expected one range: ESP caps them all alike)")
     low, high = bounds.pop()
     if not (high > 0 and low == -high):
-        raise ValueError(f"module {module.name!r}: its generator genes range over "
-                         f"[{low:g}, {high:g}] (expected [-c, c]: ESP caps weights to it)")
+        raise ValueError(f"module {module.name!r}: ESP caps weights to [-c, c], but its "
+                         f"generator genes range over [{low:g}, {high:g}] (expected a "
+                         "weight_range [-c, c])")
     if any(s.encoding != "real" for s in module.segments):
         raise ValueError(f"module {module.name!r}: ESP needs real-coded generator genes "
                          "(expected evolution.genome.encoding: real)")
