@@ -81,7 +81,9 @@ def portable(experiment: Experiment) -> ExperimentSpec:
 def load_run_experiment(folder: RunFolder) -> Experiment:
     """The experiment a run folder's ``spec.yaml`` describes."""
     if not folder.spec_path.exists():
-        raise RunError(folder.path, "no spec.yaml: not an evosub run folder")
+        raise RunError(folder.path, "no spec.yaml: not an evosub run folder (expected the "
+                                    "folder evosub evolve writes; a run killed before writing "
+                                    "it left nothing to resume: evolve it again)")
     spec, source = load(ExperimentSpec, folder.spec_path)
     return check_experiment(spec, source, folder.spec_path)
 
@@ -335,6 +337,7 @@ def evolve(experiment: Experiment, out: str | Path, workers: int = 1,
                                         "another --out")
         if force:
             folder.clear()
+        folder.remove_partial_writes()  # a run killed before its spec.yaml was renamed
         folder.write_spec(dump(portable(experiment)))
         with _log_to(folder):
             return Run(experiment, folder, workers, progress, backend, address).run()

@@ -122,7 +122,11 @@ def _timeless(meta: dict) -> dict:
 
 def _resume_after(point: str, folder: Path, reference: Path) -> None:
     done = cli("resume", str(folder), "-q")
-    if point.startswith("after:finished.json"):  # the run was whole: nothing to do
+    if point.startswith("before:spec.yaml"):  # nothing of the run was written: evolve again
+        assert done.returncode == 2 and "no spec.yaml" in done.stderr, done.stderr
+        done = cli("evolve", "recharge", "--out", str(folder), *TINY)
+        assert done.returncode == 0, done.stderr
+    elif point.startswith("after:finished.json"):  # the run was whole: nothing to do
         assert done.returncode == 2 and "already finished" in done.stderr, done.stderr
     else:
         assert done.returncode == 0, (point, done.stderr)
