@@ -232,8 +232,8 @@ def resolve_world(
     task = spec.task if task is None else task
     if task.world is not None:
         if ref != task.world:
-            raise source.error(key, f"task {task.name} brings its own world: got {ref!r} "
-                               f"(expected {key[-1]}: {task.world})")
+            raise source.error(key, f"task {task.name} brings its own world: set "
+                               f"{key[-1]}: {task.world} (got {ref!r}; expected that world)")
         return task.build(life=1).world_config()
     brought = _task_worlds()
     if ref in brought:
