@@ -66,8 +66,8 @@ class StudySpec:
             raise SpecValueError("worlds", "a world is listed twice (expected each once)")
         if self.labels is not None:
             if len(self.labels) != len(self.worlds):
-                raise SpecValueError("labels", f"got {len(self.labels)} labels (expected one per "
-                                     f"world: {len(self.worlds)})")
+                raise SpecValueError("labels", f"got {len(self.labels)} labels (expected one label "
+                                     f"per world: {len(self.worlds)})")
             bad = [x for x in self.labels if not x or "/" in x or x.startswith(".")]
             if bad or len(set(self.labels)) != len(self.labels):
                 raise SpecValueError("labels", "got an empty, repeated or path-like label "
