@@ -167,7 +167,7 @@ class Controller:
                 if assumed is not None and assumed != available[name]:
                     raise ChannelError(
                         f"module {m.name!r} assumes channel {name!r} has width {assumed} "
-                        f"(expected its real width, {available[name]})",
+                        f"(expected its real width {available[name]})",
                         m.name,
                         name,
                     )
