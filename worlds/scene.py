@@ -332,7 +332,7 @@ class SceneSpec:
                                               "distinct names)")
         if self.robots[0].motion is not None:
             raise SpecValueError("robots", "the first robot is the controlled one: it cannot "
-                                           "have a scripted 'motion' (expected motion on robots 1…)")
+                                           "have a scripted 'motion' (expected motion on other robots)")
 
     @property
     def scripted(self) -> bool:
