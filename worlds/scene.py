@@ -332,7 +332,7 @@ class SceneSpec:
                                               "distinct names)")
         if self.robots[0].motion is not None:
             raise SpecValueError("robots", "the first robot is the controlled one: it cannot "
-                                           "have a scripted 'motion' (expected motion on other robots)")
+                                           "have a scripted 'motion' (expected it on others)")
 
     @property
     def scripted(self) -> bool:
