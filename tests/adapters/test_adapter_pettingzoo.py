@@ -65,3 +65,22 @@ def test_any_scene_file_with_robots_is_an_environment():
         parallel_api_test(env, num_cycles=6)
     finally:
         env.close()
+
+
+def test_the_predator_prey_arena_is_an_environment_of_two_agents():
+    """The co-evolution chapter's arena (issue 12): the predator's observation carries its
+    camera's 5 sectors beside the channels every robot has; both robots act and are scored."""
+    env = EvosubParallelEnv(scene="predator_prey", steps=40)
+    try:
+        assert env.possible_agents == ["robot_0", "robot_1"]
+        camera = env.layout.channels["camera"]
+        assert camera.stop - camera.start == 5
+        parallel_api_test(env, num_cycles=50)
+        obs, _ = env.reset(seed=3)
+        start = env.world.poses()[0, :, :2].copy()
+        for _ in range(10):
+            obs, rewards, *_ = env.step({a: np.ones(2, np.float32) for a in env.agents})
+        moved = np.hypot(*(env.world.poses()[0, :, :2] - start).T)
+        assert moved[1] > 1.5 * moved[0] > 0  # the prey's wheels turn twice as fast
+    finally:
+        env.close()
