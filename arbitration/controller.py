@@ -34,7 +34,14 @@ from evosub.arbitration.arbitrate import arbitrate_details
 from evosub.arbitration.controller_json import controller_to_dict, decode_controller
 from evosub.arbitration.graph import LinkSpec, links_to_matrix, matrix_to_graph
 from evosub.arbitration.timeslice import TimeSliceState
-from evosub.behaviours import ACTIVE_THRESHOLD, RESOURCES, SENSOR_WIDTHS, Module, RngLike
+from evosub.behaviours import (
+    ACTIVE_THRESHOLD,
+    KHEPERA_SENSORS,
+    RESOURCES,
+    SENSOR_WIDTHS,
+    Module,
+    RngLike,
+)
 from evosub.behaviours.channels import parse_channel
 from evosub.behaviours.generators import Scope, as_mask
 
@@ -90,7 +97,8 @@ class Controller:
     Args:
         modules: The modules in declaration order (the order breaks ties).
         links: The inhibition graph (see :data:`~evosub.arbitration.graph.LinkSpec`).
-        sensors: Sensor channels the body provides, name → width (or names of standard ones).
+        sensors: Sensor channels the body provides, name → width (or names of standard ones;
+            default the gripper Khepera's, :data:`~evosub.behaviours.KHEPERA_SENSORS`).
         resources: Actuator resources the body has, a subset of ``RESOURCES``.
         weighted: Use the weighted-link variant.
         threshold: Activity threshold.
@@ -105,7 +113,7 @@ class Controller:
         modules: Sequence[Module],
         links: LinkSpec | None = None,
         *,
-        sensors: Mapping[str, int] | Iterable[str] = SENSOR_WIDTHS,
+        sensors: Mapping[str, int] | Iterable[str] = KHEPERA_SENSORS,
         resources: Sequence[str] = ("wheels", "gripper"),
         weighted: bool = False,
         threshold: float = ACTIVE_THRESHOLD,

@@ -9,6 +9,7 @@ The embeddable runtime: numpy only, batched over a leading axis P. See
 from evosub.behaviours.activation import ACTIVE_THRESHOLD, ActivationNetwork, logit, sigmoid
 from evosub.behaviours.channels import (
     FRONT,
+    KHEPERA_SENSORS,
     RESOURCES,
     SENSOR_ANGLES_DEG,
     SENSOR_WIDTHS,
@@ -69,6 +70,7 @@ __all__ = [
     "RELEASE",
     "RESOURCES",
     "SENSOR_ANGLES_DEG",
+    "KHEPERA_SENSORS",
     "SENSOR_WIDTHS",
     "SIGNAL_WIDTHS",
     "STANDARD_WIDTHS",

@@ -23,6 +23,10 @@ SENSOR_WIDTHS: Mapping[str, int] = MappingProxyType(
 )
 """Sensor channels the simulator provides, each in [0, 1]."""
 
+KHEPERA_SENSORS: tuple[str, ...] = ("ir", "light", "floor", "battery", "barrier", "gripper_state")
+"""The gripper Khepera's channels: a :class:`~evosub.arbitration.Controller`'s body unless it is
+given another (scenes with goals add ``goal``, ``goal_reached`` and ``touch``)."""
+
 SIGNAL_WIDTHS: Mapping[str, int] = MappingProxyType(
     {"identify.object_class": 2, "avoid.performance": 1, "identify.performance": 1,
      "switch.choice": 1}

@@ -22,7 +22,6 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
 
-import imageio.v3 as iio
 import numpy as np
 
 from evosub.errors import SpecValueError, bad_value
@@ -106,6 +105,11 @@ def read_grid(spec: MapSpec) -> OccupancyGrid:
         ValueError: the image cannot be read or is too large (the spec layer turns this into
             a one-line error at the ``image`` key).
     """
+    # imageio is imported here, when a map is read, so checking a file (``evosub validate``
+    # of an experiment without a map) never pays for it — as engines load their libraries
+    # only when chosen.
+    import imageio.v3 as iio
+
     try:
         pixels = np.asarray(iio.imread(Path(spec.image)))
     except Exception as exc:  # imageio raises many kinds for a bad file; all mean "unreadable"
@@ -144,3 +148,24 @@ def rectangles(solid: np.ndarray) -> list[tuple[int, int, int, int]]:
         for run in runs - set(open_runs):
             open_runs[run] = r
     return sorted(out)
+
+
+def disc_overlaps_solid(solid: np.ndarray, resolution: float, origin: tuple[float, float],
+                        xy: tuple[float, float], radius: float) -> bool:
+    """Whether a disc at ``xy`` overlaps a solid cell of ``solid[iy, ix]`` (outside the grid
+    counts as solid) — in numpy, for the spec layer's checks; the compiled kernel has its own
+    (:func:`evosub.worlds.kinematic.grid.disc_hits`), which a test holds this to."""
+    ox, oy = origin
+    x, y = xy
+    ix = np.arange(int(np.floor((x - radius - ox) / resolution)),
+                   int(np.floor((x + radius - ox) / resolution)) + 1)
+    iy = np.arange(int(np.floor((y - radius - oy) / resolution)),
+                   int(np.floor((y + radius - oy) / resolution)) + 1)
+    h, w = solid.shape
+    inside = ((iy >= 0) & (iy < h))[:, None] & ((ix >= 0) & (ix < w))[None, :]
+    cells = np.ones((len(iy), len(ix)), dtype=bool)
+    cells[inside] = solid[np.clip(iy, 0, h - 1)][:, np.clip(ix, 0, w - 1)][inside]
+    x0, y0 = ox + ix * resolution, oy + iy * resolution
+    nx = np.clip(x, x0, x0 + resolution) - x
+    ny = np.clip(y, y0, y0 + resolution) - y
+    return bool((cells & (nx[None, :] ** 2 + ny[:, None] ** 2 < radius * radius)).any())

@@ -16,7 +16,7 @@ from evosub.errors import Source
 from evosub.spec.maps import resolve_map
 from evosub.spec.reader import load
 from evosub.worlds.fleet import TEAMS, FleetScene
-from evosub.worlds.kinematic.grid import clearance, disc_hits
+from evosub.worlds.grid import disc_overlaps_solid
 
 
 def load_fleet(path: str | Path) -> tuple[FleetScene, Source]:
@@ -32,11 +32,9 @@ def check_fleet(scene: FleetScene, source: Source) -> None:
     """Start poses in free space and apart; waypoints in free space."""
     grid = scene.grid.grid
     radius = scene.vehicle.radius
-    clear = clearance(grid.solid)
 
     def hits(xy: tuple[float, float], r: float) -> bool:
-        x0, y0 = grid.origin
-        return bool(disc_hits(grid.solid, clear, grid.resolution, x0, y0, xy[0], xy[1], r))
+        return disc_overlaps_solid(grid.solid, grid.resolution, grid.origin, xy, r)
 
     placed: list[tuple[tuple, float, float]] = []
     for team in TEAMS:

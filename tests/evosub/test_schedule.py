@@ -159,7 +159,7 @@ def test_episode_schedule_errors_point_at_the_line(tmp_path):
     assert info.value.line == text.splitlines().index(
         "    zones: [reward_left, reward_right]") + 1
     bad.write_text(text.replace("  trials: 6\n", "  trials: 6\n  trial_steps: [360, 180]\n"))
-    with pytest.raises(SpecError, match="one length per trial"):
+    with pytest.raises(SpecError, match="expected one per trial"):
         load_experiment(bad)
 
 

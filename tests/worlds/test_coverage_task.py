@@ -86,7 +86,7 @@ def test_a_robot_that_did_not_move_for_a_step_is_done_and_counts_no_more() -> No
 
 
 def test_bad_parameters_and_an_unwalled_arena_are_task_errors() -> None:
-    with pytest.raises(TaskError, match="cell must be > 0"):
+    with pytest.raises(TaskError, match=r"cell: got 0.0 \(expected a length > 0\)"):
         task_params("coverage", {"cell": 0.0})
     with pytest.raises(TaskError, match="no parameter"):
         task_params("coverage", {"cells": 0.3})

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from evosub.worlds.grid import disc_overlaps_solid
 from evosub.worlds.kinematic.grid import cast, clearance, disc_hits
 
 
@@ -50,3 +51,20 @@ def test_leaping_rays_and_discs_agree_with_the_plain_traversal():
             assert disc_hits(solid, leap, res, ox, oy, x, y, r) == disc_hits(
                 solid, plain, res, ox, oy, x, y, r)
         assert leaps > 50  # the shortcut was taken, not only the plain path
+
+
+def test_the_spec_layers_numpy_disc_check_is_the_kernels():
+    """``evosub validate`` checks fleet start poses in numpy (no numba at start-up): the same
+    answer as the compiled kernel's, discs inside, across and outside the grid."""
+    rng = np.random.default_rng(4)
+    for seed in range(3):
+        solid = _grid(seed)
+        clear = clearance(solid)
+        res, ox, oy = 0.125, -1.0, 0.5
+        h, w = solid.shape
+        for _ in range(300):
+            x = ox + rng.uniform(-0.5, w * res + 0.5)
+            y = oy + rng.uniform(-0.5, h * res + 0.5)
+            r = rng.uniform(0.05, 0.6)
+            assert disc_overlaps_solid(solid, res, (ox, oy), (x, y), r) == bool(
+                disc_hits(solid, clear, res, ox, oy, x, y, r)), (seed, x, y, r)

@@ -93,10 +93,10 @@ def test_a_wall_at_known_distances_reads_the_table_in_both_engines(engine):
 @pytest.mark.parametrize("table, message", [
     ([[0.0, 1.0]], "at least two"),
     ([[0.001, 1.0], [0.045, 0.0]], "first at distance 0"),
-    ([[0.0, 1.0], [0.02, 0.5], [0.02, 0.0]], "must rise"),
+    ([[0.0, 1.0], [0.02, 0.5], [0.02, 0.0]], "expected them rising"),
     ([[0.0, 1.0], [0.05, 0.0]], "beyond the range"),
     ([[0.0, 1.2], [0.045, 0.0]], "in [0, 1]"),
-    ([[0.0, 1.0], [0.045, 0.1]], "end at 0"),
+    ([[0.0, 1.0], [0.045, 0.1]], "the last 0"),
 ])
 def test_a_bad_table_is_refused_with_the_reason(table, message):
     with pytest.raises(SpecValueError, match=message.replace("[", r"\[").replace("]", r"\]")):

@@ -55,7 +55,9 @@ def test_declares_per_robot_and_multi_robot_and_the_base_does_not():
     assert TASKS["pursuit"] is PursuitTask
     assert PursuitTask.per_robot and PursuitTask.multi_robot
     assert not Task.per_robot and not Task.multi_robot
-    assert not any(TASKS[n].per_robot or TASKS[n].multi_robot for n in TASKS if n != "pursuit")
+    # the single-robot tasks score robot 0 alone (the fleet tasks score every robot, too)
+    single = [n for n in TASKS if n != "pursuit" and not n.startswith("fleet")]
+    assert single and not any(TASKS[n].per_robot or TASKS[n].multi_robot for n in single)
 
 
 def test_refuses_one_robot_events_and_trials_within_an_episode():
