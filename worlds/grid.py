@@ -22,6 +22,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
 
+import imageio.v3 as iio
 import numpy as np
 
 from evosub.errors import SpecValueError, bad_value
@@ -105,11 +106,6 @@ def read_grid(spec: MapSpec) -> OccupancyGrid:
         ValueError: the image cannot be read or is too large (the spec layer turns this into
             a one-line error at the ``image`` key).
     """
-    # imageio is imported here, when a map is read, so checking a file (``evosub validate``
-    # of an experiment without a map) never pays for it — as engines load their libraries
-    # only when chosen.
-    import imageio.v3 as iio
-
     try:
         pixels = np.asarray(iio.imread(Path(spec.image)))
     except Exception as exc:  # imageio raises many kinds for a bad file; all mean "unreadable"

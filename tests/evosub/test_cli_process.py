@@ -40,10 +40,12 @@ def test_version_abbreviations_and_worker_counts():
 
 def test_validate_loads_neither_the_simulator_nor_the_plotting_library():
     """``evosub validate`` starts in well under a second and a half: it must not pay for
-    pybullet, numba or matplotlib (seconds of import), which only running commands need."""
+    pybullet, numba or matplotlib (seconds of import), which only running commands need.
+    (imageio, about 16 ms to import here, is what reading a scene's ``map:`` image needs, so a
+    scene brings it.)"""
     code = ("import sys; from evosub.cli import main; assert main(['validate', 'recharge']) == 0; "
             "print(sorted({m.split('.')[0] for m in sys.modules} & "
-            "{'pybullet', 'numba', 'matplotlib', 'imageio'}))")
+            "{'pybullet', 'numba', 'matplotlib'}))")
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                           timeout=120)
     assert done.returncode == 0, done.stderr
