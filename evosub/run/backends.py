@@ -124,6 +124,8 @@ POLL_SECONDS = 0.1
 """How often a parent waiting for a worker checks for Ctrl-C and for a dead or stopped worker."""
 STOPPED_SECONDS = 5.0
 """A worker stopped (``SIGSTOP``, state ``T``) this long is given up on and replaced."""
+REAP_SECONDS = 2.0
+"""How long a dead worker's parent waits to reap it, so the warning gives its real exit code."""
 RESTARTS = 3
 """Replacements per ``map`` call before the run stops: a worker that dies every time is a bug."""
 
@@ -192,6 +194,7 @@ class ProcessPoolBackend:
         try:
             self._conns[k].send(message)
         except (OSError, BrokenPipeError):
+            self._procs[k].join(timeout=REAP_SECONDS)  # its pipe closes before it is reaped
             code = self._procs[k].exitcode
             raise _LostWorkerError(f"worker {k} died (exit code {code})") from None
 
@@ -215,6 +218,7 @@ class ProcessPoolBackend:
                     stopped_since = None
             status, payload = conn.recv()
         except (EOFError, OSError):
+            proc.join(timeout=REAP_SECONDS)  # its pipe closes before it is reaped
             raise _LostWorkerError(f"worker {k} died (exit code {proc.exitcode})") from None
         if status != "ok":
             raise RuntimeError(f"evaluation worker {k} failed:\n{payload}")
