@@ -94,9 +94,14 @@ class OccupancyGrid:
 
     def boxes(self) -> list[tuple[float, float, float, float]]:
         """The occupied cells as merged boxes ``(centre x, centre y, size x, size y)``."""
+        return list(self._boxes)
+
+    @functools.cached_property
+    def _boxes(self) -> tuple[tuple[float, float, float, float], ...]:
+        # merged once per grid: every engine build, placement table and plot asks for them
         res, (x0, y0) = self.resolution, self.origin
-        return [(x0 + (c0 + c1) * res / 2, y0 + (r0 + r1) * res / 2, (c1 - c0) * res,
-                 (r1 - r0) * res) for r0, r1, c0, c1 in rectangles(self.solid)]
+        return tuple((x0 + (c0 + c1) * res / 2, y0 + (r0 + r1) * res / 2, (c1 - c0) * res,
+                      (r1 - r0) * res) for r0, r1, c0, c1 in rectangles(self.solid))
 
 
 def read_grid(spec: MapSpec) -> OccupancyGrid:
