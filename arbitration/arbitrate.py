@@ -106,21 +106,53 @@ def arbitrate_details(
     lk = _as_links(links, p, m)
     finite = np.isfinite(act)
     active = finite & (np.where(finite, act, 0.0) > threshold)
-    score = np.where(active, act, -np.inf)
-    edges = lk & active[:, :, None] & active[:, None, :] & ~np.eye(m, dtype=bool)[None]
-    if locked is not None:
-        lock = np.asarray(locked, dtype=bool) & active
-        edges = edges & ~lock[:, None, :]
-        score = np.where(lock, 2.0, score)  # above every activation level (at most 1)
+    lock = None if locked is None else np.asarray(locked, dtype=bool) & active
+    edges = active_edges(lk & ~np.eye(m, dtype=bool)[None], active, lock)
     reach = transitive_closure(edges)
-    same = reach & np.swapaxes(reach, 1, 2)
-    effective = edges & (~same | outranks(score))
-    suppressed = effective.any(axis=1)
-    eligible = (active & ~suppressed)[:, :, None] & drv[None, :, :]
+    return decide(act, active, edges, reach & np.swapaxes(reach, 1, 2), drv, lock)
+
+
+def active_edges(links: np.ndarray, active: np.ndarray, lock: np.ndarray | None) -> np.ndarray:
+    """Rules 2 and 6: the links between two active modules, none into a locked one.
+
+    ``links`` is ``(P, M, M)`` or ``(M, M)`` bool without self-links.
+    """
+    edges = links & active[:, :, None] & active[:, None, :]
+    return edges if lock is None else edges & ~lock[:, None, :]
+
+
+def decide(
+    act: np.ndarray, active: np.ndarray, edges: np.ndarray, same: np.ndarray,
+    drives: np.ndarray, lock: np.ndarray | None,
+) -> Arbitration:
+    """Rules 3-6 once the active edges and their strongly connected components are known.
+
+    ``same[p, a, b]``: a and b lie in one strongly connected component of ``edges[p]`` (a
+    cycle joins them). Shared by :func:`arbitrate_details`, which finds ``same`` by
+    transitive closure, and :class:`~evosub.arbitration.arbiter.Arbiter`, which looks it up.
+    """
+    score = np.where(active, act, -np.inf)
+    if lock is not None:
+        score = np.where(lock, 2.0, score)  # above every activation level (at most 1)
+    effective = edges & (~same | outranks(score)) if same.any() else edges
+    suppressed = _any_over_modules(effective)
+    eligible = (active & ~suppressed)[:, :, None] & drives[None, :, :]
     masked = np.where(eligible, score[:, :, None], -np.inf)
     best = masked.argmax(axis=1)
-    winners = np.where(eligible.any(axis=1), best, -1).astype(np.int64)
+    winners = np.where(_any_over_modules(eligible), best, -1).astype(np.int64)
     return Arbitration(winners, active, suppressed, effective)
+
+
+def _any_over_modules(x: np.ndarray) -> np.ndarray:
+    """``x.any(axis=1)`` for ``(P, M, K)`` bool: for the few modules of an architecture,
+    M − 1 whole-batch ORs are several times faster than numpy's reduction over a short
+    middle axis."""
+    if x.shape[1] > 16 or x.shape[1] == 0:
+        return np.asarray(x.any(axis=1))
+    out = x[:, 0].copy()
+    for i in range(1, x.shape[1]):
+        out |= x[:, i]
+    return out
 
 
 def arbitrate(

@@ -6,7 +6,8 @@ One control step (``step(obs)``):
 1. channels = the sensors in ``obs`` + every module's signals *from the previous step*
    (signals are visible one step later, whatever the declaration order; zeros after reset);
 2. phase 1: every module computes its activation (weighted variant: plus the link input);
-3. :func:`~evosub.arbitration.arbitrate.arbitrate_details` picks fresh winners, then the
+3. the rule of :mod:`~evosub.arbitration.arbitrate` picks fresh winners (an
+   :class:`~evosub.arbitration.arbiter.Arbiter` built for the installed links), then the
    time slices (:mod:`~evosub.arbitration.timeslice`) let current holders keep resources;
 4. phase 2: every module runs ``act`` knowing what it won (``on_activate`` /
    ``on_inhibit`` fire on changes of control); a resource takes its winner's command unless
@@ -30,7 +31,7 @@ from typing import Any
 import networkx as nx
 import numpy as np
 
-from evosub.arbitration.arbitrate import arbitrate_details
+from evosub.arbitration.arbiter import Arbiter
 from evosub.arbitration.controller_json import controller_to_dict, decode_controller
 from evosub.arbitration.graph import LinkSpec, links_to_matrix, matrix_to_graph
 from evosub.arbitration.timeslice import TimeSliceState
@@ -147,6 +148,7 @@ class Controller:
             i for i, m in enumerate(self.modules) if m.latch is not None and m.latch.exclusive
         ]
         self._slices = TimeSliceState(len(self.resources))
+        self._arbiter: Arbiter | None = None  # built for the installed links on first step
         self.batch_size = 0
         self.info: StepInfo | None = None
 
@@ -227,6 +229,7 @@ class Controller:
                     by_name[name].set_generator_params(params)
         if links is not None:
             self._links = links_to_matrix(np.asarray(links), self.names, self.weighted)
+            self._arbiter = None
             self._check_link_batch()
 
     def graph(self, entry: int = 0) -> nx.DiGraph:
@@ -307,12 +310,11 @@ class Controller:
             levels[:, i] = mod.compute_activation(views[i], None if extra is None else extra[:, i])
         locked = None
         if self._exclusive:
-            locked = np.zeros((p, n), dtype=bool)
-            for i in self._exclusive:
-                locked[:, i] = self.modules[i].locked
-        det = arbitrate_details(
-            levels, None if self.weighted else self._links, self.drives, self.threshold, locked
-        )
+            locked = np.stack([self.modules[i].locked for i in self._exclusive], axis=1)
+        if self._arbiter is None:
+            links = np.zeros((n, n), dtype=bool) if self.weighted else self._links
+            self._arbiter = Arbiter(links, self.drives, self.threshold, self._exclusive)
+        det = self._arbiter(levels, locked)
         winners = self._slices.apply(det.winners, det.active, self.time_slices)
         commands = {
             r: last.copy() if RESOURCES[r].default == "hold" else np.zeros_like(last)

@@ -82,6 +82,9 @@ class AvoidLearner(Generator):
         self.window = ReinforcementWindow(window)
         self.switch = LearningSwitch(learning, resume_below, pause_above)
         self.table = action_wheels(speed, turn)
+        # a reward's and a penalty's target distribution per executed action (A_R-P)
+        self._reward_target = np.eye(4)
+        self._penalty_target = (1.0 - np.eye(4)) / 3.0
         self.near = float(near)
         self.initial = np.zeros((1, 4, 9))
 
@@ -137,33 +140,42 @@ class AvoidLearner(Generator):
 
     def policy(self, ir: np.ndarray) -> np.ndarray:
         """Action probabilities ``(P, 4)`` for IR readings ``(P, 8)``."""
-        x = np.concatenate([ir, np.ones((ir.shape[0], 1))], axis=1)
-        return self._softmax(x)
+        return self._softmax(self._features(ir))
+
+    @staticmethod
+    def _features(ir: np.ndarray) -> np.ndarray:
+        x = np.empty((ir.shape[0], ir.shape[1] + 1))
+        x[:, :-1] = ir
+        x[:, -1] = 1.0
+        return x
 
     def _softmax(self, x: np.ndarray) -> np.ndarray:
-        z = self.beta * (self.weights * x[:, None, :]).sum(axis=2)
-        z = z - z.max(axis=1, keepdims=True)
+        z = (self.weights * x[:, None, :]).sum(axis=2)
+        if self.beta != 1.0:
+            z *= self.beta
+        z -= z.max(axis=1, keepdims=True)
         e = np.exp(z)
-        return e / e.sum(axis=1, keepdims=True)
+        e /= e.sum(axis=1, keepdims=True)
+        return e
 
     def __call__(self, inputs: Mapping[str, np.ndarray], control: np.ndarray) -> GeneratorOutput:
         """Reinforce the last executed action from the new IR, then sample the next."""
         ir = inputs["ir"]
-        p = ir.shape[0]
         prox = ir.max(axis=1) if self.proximity == "max" else ir.sum(axis=1)
         had = self._pending
         r = np.where((prox < self._prox) | (prox <= self.low), 1.0, -1.0)
         self.reinforcement = np.where(had, r, 0.0)
         self.window.push(r, had)
-        learn = had & self.switch.learning
-        if learn.any():
-            onehot = np.eye(4)[self.action]
-            target = np.where((r > 0)[:, None], onehot, (1.0 - onehot) / 3.0)
-            step = np.where(r > 0, self.lr, self.lr * self.penalty) * learn
-            grad = (target - self._pi)[:, :, None] * self._x[:, None, :]
-            self.weights += step[:, None, None] * grad
+        # only the entries that executed an action while learning change their weights
+        rows = np.flatnonzero(had & self.switch.learning)
+        if rows.size:
+            a, good = self.action[rows], r[rows] > 0
+            target = np.where(good[:, None], self._reward_target[a], self._penalty_target[a])
+            step = np.where(good, self.lr, self.lr * self.penalty)
+            grad = (target - self._pi[rows])[:, :, None] * self._x[rows][:, None, :]
+            self.weights[rows] += step[:, None, None] * grad
         self.switch.update(self.window)
-        x = np.concatenate([ir, np.ones((p, 1))], axis=1)
+        x = self._features(ir)
         pi = self._softmax(x)
         u = self.random.uniform(1)
         a = np.minimum((u > np.cumsum(pi, axis=1)).sum(axis=1), 3)

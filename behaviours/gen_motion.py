@@ -11,6 +11,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from evosub.behaviours.channels import sensor_vectors
 from evosub.behaviours.generators import Generator, GeneratorOutput, Scope
 from evosub.behaviours.geometry import population_vector, steer
 from evosub.behaviours.learning import LearningMode, LearningSwitch, ReinforcementWindow
@@ -122,10 +123,11 @@ class LightFollowerGenerator(Generator):
         self.inputs = ("light",)
         self.drives = {"wheels": 2}
         self.speed, self.gain, self.min_light = float(speed), float(gain), float(min_light)
+        self._vectors = sensor_vectors()
 
     def __call__(self, inputs: Mapping[str, np.ndarray], control: np.ndarray) -> GeneratorOutput:
         """Steer along the light bearing; straight ahead when there is no light gradient."""
-        bearing, mag = population_vector(inputs["light"])
+        bearing, mag = population_vector(inputs["light"], self._vectors)
         wheels = steer(bearing, self.speed, self.gain)
         wheels = np.where((mag < self.min_light)[:, None], self.speed, wheels)
         return GeneratorOutput({"wheels": wheels})

@@ -12,9 +12,15 @@ import numpy as np
 from evosub.behaviours.channels import sensor_vectors
 
 
-def population_vector(readings: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Bearing (rad, left positive) and magnitude of the population vector of ``(P, 8)``."""
-    u = sensor_vectors()
+def population_vector(
+    readings: np.ndarray, vectors: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """Bearing (rad, left positive) and magnitude of the population vector of ``(P, 8)``.
+
+    ``vectors``: the sensors' unit vectors (:func:`sensor_vectors`), which a caller stepping
+    every control step computes once.
+    """
+    u = sensor_vectors() if vectors is None else vectors
     vx = (readings * u[:, 0]).sum(axis=1)
     vy = (readings * u[:, 1]).sum(axis=1)
     return np.arctan2(vy, vx), np.hypot(vx, vy)

@@ -232,11 +232,11 @@ class Module(Configurable):
         level = np.asarray(self.activation(inputs), dtype=float)
         if extra_net is not None:
             level = sigmoid(logit(level) + extra_net)
-        bad = ~np.isfinite(level)
-        if bad.any():
-            self.nonfinite += bad
-            level = np.where(bad, 0.0, level)
-        self.level = np.clip(level, 0.0, 1.0)
+        finite = np.isfinite(level)
+        if not finite.all():
+            self.nonfinite += ~finite
+            level = np.where(finite, level, 0.0)
+        self.level = np.minimum(np.maximum(level, 0.0), 1.0)  # np.clip, without its wrapper
         return self.level
 
     def act(
@@ -312,12 +312,15 @@ class Module(Configurable):
                     f"module {self.name!r}: command {r!r} has shape {cmd.shape}, "
                     f"expected {(p, res.width)}"
                 )
-            bad = ~np.isfinite(cmd).all(axis=1)
-            if bad.any():
+            finite = np.isfinite(cmd)
+            if finite.all():
+                defer[r] = d
+            else:
+                bad = ~finite.all(axis=1)
                 self.nonfinite += bad
                 cmd = np.where(bad[:, None], 0.0, cmd)
-            commands[r] = np.clip(cmd, res.low, res.high)
-            defer[r] = d | bad
+                defer[r] = d | bad
+            commands[r] = np.minimum(np.maximum(cmd, res.low), res.high)
         signals: dict[str, np.ndarray] = {}
         for local, w in self.generator.signals.items():
             full = f"{self.name}.{local}"

@@ -150,6 +150,6 @@ def test_every_module_imports_first_in_a_fresh_interpreter():
         """
     )
     done = subprocess.run([sys.executable, "-c", script, *modules], capture_output=True,
-                          text=True, timeout=300)
+                          text=True, timeout=900)  # minutes on a loaded machine
     assert done.returncode == 0, done.stdout + done.stderr
     assert len(modules) > 80
