@@ -5,6 +5,7 @@ Pure numpy + networkx on top of :mod:`evosub.behaviours`: embeddable without a s
 The rule is documented in :mod:`evosub.arbitration.arbitrate` and ``docs/arbitration.md``.
 """
 
+from evosub.arbitration.arbiter import Arbiter
 from evosub.arbitration.arbitrate import (
     Arbitration,
     arbitrate,
@@ -24,6 +25,7 @@ from evosub.arbitration.timeslice import TimeSliceState, apply_time_slices
 
 __all__ = [
     "SCHEMA",
+    "Arbiter",
     "Arbitration",
     "ChannelError",
     "Controller",

@@ -34,7 +34,7 @@ def apply_time_slices(
     """
     has = holder >= 0
     h = np.maximum(holder, 0)
-    still = has & np.take_along_axis(active, h, axis=1)
+    still = has & active[np.arange(active.shape[0])[:, None], h]  # take_along_axis, inlined
     keep = still & (held < np.asarray(slices)[h])
     winners = np.where(keep, holder, fresh)
     same = (winners == holder) & (winners >= 0)

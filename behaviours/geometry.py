@@ -32,7 +32,11 @@ def steer(bearing: np.ndarray, speed: float, gain: float = 1.0) -> np.ndarray:
     Forward speed falls with ``cos(bearing)`` (zero for targets behind, so the robot
     turns on the spot first); the turn term saturates at 90° off the heading.
     """
-    turn = np.clip(gain * bearing / (np.pi / 2), -1.0, 1.0) * max(speed, 0.3)
-    forward = speed * np.clip(np.cos(bearing), 0.0, 1.0)
-    wheels = np.stack([forward - turn, forward + turn], axis=1)
-    return np.clip(wheels, -1.0, 1.0)
+    # np.minimum/np.maximum rather than np.clip: the same values without clip's Python
+    # wrapper, which costs more than the arithmetic at a population's batch size
+    turn = np.minimum(np.maximum(gain * bearing / (np.pi / 2), -1.0), 1.0) * max(speed, 0.3)
+    forward = speed * np.minimum(np.maximum(np.cos(bearing), 0.0), 1.0)
+    wheels = np.empty((bearing.shape[0], 2))
+    np.subtract(forward, turn, out=wheels[:, 0])
+    np.add(forward, turn, out=wheels[:, 1])
+    return np.minimum(np.maximum(wheels, -1.0, out=wheels), 1.0, out=wheels)

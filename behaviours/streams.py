@@ -78,8 +78,11 @@ class EntryRandom:
         """``(P, n)`` floats in [0, 1), then advance every entry's counter by one."""
         self.counter += np.uint64(1)
         base = _mix(self.keys ^ _mix(self.counter * _GAMMA))
-        j = (np.arange(1, n + 1, dtype=np.uint64) * _GAMMA)[None, :]
-        x = _mix(base[:, None] + j)
+        if n == 1:  # the same numbers as below, without the broadcast
+            x = _mix(base + _GAMMA)[:, None]
+        else:
+            j = (np.arange(1, n + 1, dtype=np.uint64) * _GAMMA)[None, :]
+            x = _mix(base[:, None] + j)
         return (x >> np.uint64(11)).astype(np.float64) * (1.0 / 9007199254740992.0)
 
     def normal(self, n: int) -> np.ndarray:
