@@ -162,6 +162,7 @@ class ReleaseFSM(_Reacher):
         speed: float = 0.3,
         back_speed: float = 0.2,
         tol: float = 0.05,
+        abort_lost: bool = False,
     ) -> None:
         super().__init__(
             class_channel=class_channel,
@@ -175,6 +176,8 @@ class ReleaseFSM(_Reacher):
             tol=tol,
         )
         self.retreat_steps = int(retreat_steps)
+        # ``abort_lost``: the approach gives up where nothing is sensed any more (below)
+        self.abort_lost = bool(abort_lost)
         b = -self.back_speed
         self._wheels = np.array([[0, 0], [0, 0], [0, 0], [0, 0], [b, b]], float)
         self._gripper = np.array([[0, 0], [0, 1], [1, 1], [1, 0], [0, 0]], float)
@@ -188,6 +191,10 @@ class ReleaseFSM(_Reacher):
         self.transition(
             [
                 (0, (s["cls"][:, 1] > self.threshold) & holding, 1),
+                # "moves toward the population vector resulting from the activation of the
+                # proximity sensors" (§1.5.1): with nothing sensed there is no wall to reach,
+                # and dropping the object where the approach timed out leaves it in the arena
+                (1, ~s["detected"] & self.abort_lost, 0),
                 (1, s["arrived"], 2),
                 (2, (s["arm"] >= 1.0 - self.tol) | late, 3),
                 (3, (s["fingers"] <= self.tol) | late, 4),

@@ -12,8 +12,10 @@ episode:
   # same sensors to 1e-6 where walls are flat, the same trajectories in free space) and every
   # generation's best is re-checked in pybullet, the physics reference (evolution.validation).
   engine: kinematic
-  # As recharge.yaml (stage 1): 200 actions of 0.5 s, about twice a battery life.
-  control_dt: 0.5
+  # As recharge.yaml (stage 1): 200 actions of 0.35 s (the period that meets both of
+  # the chapter's statements: 200 actions "roughly twice the battery life" and a
+  # no-recharge maximum of "approximately 0.55"; see recharge.yaml).
+  control_dt: 0.35
   steps: 200
   seed: 1
 architecture:
@@ -21,23 +23,24 @@ architecture:
     - type: wander
       config: {speed: 0.8}
     - type: follow_light
-      # active when the battery is below one half (weights: 8 light sensors,
-      # battery, previous activation; bias)
-      activation: {params: [0, 0, 0, 0, 0, 0, 0, 0, -10, 0, 5]}
+      # the preset's genes, as recharge.yaml: active when the battery is below about 0.4
     - type: recharge
     - type: avoid
       time_slice: 2
-      # `evosub pretrain experiments/pretrain_avoid.yaml`: 8 robots, 10 simulated
-      # minutes in the cluttered arena; reinforcement average +1.00 at the end.
-      # One row per action (forward, left, right, back): 8 IR weights, bias.
+      # `evosub pretrain experiments/pretrain_avoid.yaml`: avoid alone, 8 robots, 12
+      # simulated minutes in the recharge arena; reinforcement average +1.00 at the end. One row
+      # per action (forward, left, right, back): 8 IR weights, bias. It turns away from
+      # walls; trained beside wander it learned to back straight up instead, and then a
+      # robot rocks back and forth at the first wall it meets.
       pretrained:
         weights:
-          [[0.0618, -0.5890, -0.5206, -0.5293, -1.2648, -1.2836, 0.5168, 0.8512, -1.8161],
-          [-0.1275, 0.1249, -0.0212, -1.5589, -2.5331, 0.6893, 0.6312, 1.3271, -0.8712],
-          [-0.0126, -1.3027, -1.1200, -0.8491, -0.9869, -1.1437, 0.6863, 0.1949, -1.2145],
-          [0.0784, 1.7668, 1.6619, 2.9374, 4.7847, 1.7380, -1.8343, -2.3732, 3.9018]]
+          [[2.4716, -0.1984, -1.3073, -2.2670, -1.9391, 2.4419, 1.1785, 1.4254, -1.1204],
+          [-1.2737, -0.4846, -0.8274, -0.6837, 0.3147, -0.1696, 0.4345, 0.6104, -2.7233],
+          [-0.6736, 0.0999, 0.3626, 0.2003, -0.3287, -0.3282, -0.3906, -0.8782, 6.0991],
+          [-0.5243, 0.5830, 1.7720, 2.7504, 1.9530, -1.9441, -1.2224, -1.1576, -2.2555]]
     - type: identify
-      config: {near: 0.8, speed: 0.3, back_speed: 0.1, lower_steps: 4, probe_steps: 6}
+      config: {near: 0.8, speed: 0.3, back_speed: 0.1, lower_steps: 4, probe_steps: 6,
+               hypothesis_near: true}
       # `evosub pretrain experiments/pretrain_identify.yaml --steps 3000`: 8 robots,
       # 15 simulated minutes each; held-out balanced accuracy 0.99. It keeps
       # learning during life (and re-adapts when the objects change).
@@ -45,7 +48,7 @@ architecture:
     - type: grasp
       config: {near: 0.8, speed: 0.3, back_speed: 0.1, back_steps: 8, move_steps: 4}
     - type: release
-      config: {near: 0.95, speed: 0.3, back_speed: 0.3, move_steps: 4}
+      config: {near: 0.95, speed: 0.3, back_speed: 0.3, move_steps: 4, abort_lost: true}
   links:
     - {from: recharge, to: wander}
     - {from: recharge, to: follow_light}
