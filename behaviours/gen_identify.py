@@ -69,11 +69,13 @@ class IdentifyLearner(PhaseMachine):
         super().__init__()
         self.inputs = ("ir", "barrier", "gripper_state")
         # The chapter's grasp and release act when identify "recognizes" a graspable object
-        # or a wall. ``hypothesis_near``: the class is emitted only where identify forms its
-        # hypothesis — at ``near``, the distance its classifier learned at (the approach's
-        # end) — and, once the thing is explored, as what the probe found (barrier seen or
-        # not). Off, it is the classifier's guess at any distance: a wall seen from afar
-        # reads weak, like a small object, and grasp went for it (docs/results "R2").
+        # or a wall. ``hypothesis_near``: the graspable evidence is emitted only where
+        # identify forms its hypothesis — at ``near``, the distance its classifier learned
+        # at (the approach's end) — and, once the thing is explored, as what the probe found
+        # (barrier seen or not); the wall evidence stays the guess at any distance, so that
+        # a robot carrying an object can head for the wall it sees. Off, both are the guess
+        # at any distance: a wall seen from afar reads weak, like a small object, and grasp
+        # went for it (docs/results/README.md "R2").
         self.hypothesis_near = bool(hypothesis_near)
         self.drives = {"wheels": 2, "gripper": 2}
         self.signals = {"object_class": 2, "performance": 1}
@@ -206,11 +208,12 @@ class IdentifyLearner(PhaseMachine):
         front[:, 6:] = 0.0
         bearing, _ = population_vector(front)
         wheels = np.where((ph == APPROACH)[:, None], steer(bearing, self.speed), wheels)
+        evidence = detected.astype(float)[:, None] * np.stack([p_now, 1.0 - p_now], axis=1)
         if self.hypothesis_near:
             known = ph == DONE
             p_now = np.where(known, self.outcome, p_now)
-            detected = detected & (known | (prox >= self.near))
-        evidence = detected.astype(float)[:, None] * np.stack([p_now, 1.0 - p_now], axis=1)
+            sure = detected & (known | (prox >= self.near))
+            evidence[:, 0] = np.where(sure, p_now, 0.0)
         return GeneratorOutput(
             {"wheels": wheels, "gripper": self._gripper[ph]},
             {"object_class": evidence, "performance": self.window.mean[:, None]},

@@ -39,16 +39,34 @@ architecture:
           [-0.6736, 0.0999, 0.3626, 0.2003, -0.3287, -0.3282, -0.3906, -0.8782, 6.0991],
           [-0.5243, 0.5830, 1.7720, 2.7504, 1.9530, -1.9441, -1.2224, -1.1576, -2.2555]]
     - type: identify
-      config: {near: 0.8, speed: 0.3, back_speed: 0.1, lower_steps: 4, probe_steps: 6,
+      # The chapter gives no speeds or step counts. Backing at 0.2 for at most 4 actions
+      # (0.1 for 6 before): at 0.35 s per action a probe still backs the finger tips 2 cm
+      # over what is in front, and a wall costs half as many actions at Φ ≈ 0 (hand-set:
+      # docs/results/README.md "R2").
+      config: {near: 0.8, speed: 0.3, back_speed: 0.2, lower_steps: 4, probe_steps: 4,
                hypothesis_near: true}
+      # Active where something is in front and nothing is held (ir[8], barrier, previous
+      # activation, bias). With the preset's IR weights (6 each) a wall lighting all six
+      # front sensors beat the barrier's -8: a robot carrying an object explored the wall,
+      # and the probe's open fingers dropped the object inside the arena.
+      activation: {params: [1.5, 1.5, 1.5, 1.5, 1.5, 1.5, 0, 0, -10, 0, -0.5]}
       # `evosub pretrain experiments/pretrain_identify.yaml --steps 3000`: 8 robots,
       # 15 simulated minutes each; held-out balanced accuracy 0.99. It keeps
       # learning during life (and re-adapts when the objects change).
       pretrained: {weights: [-0.7102, -6.2542, 2.7475, -0.4103, -7.2616, -1.1279, 0.0, 0.0, 3.7652]}
     - type: grasp
-      config: {near: 0.8, speed: 0.3, back_speed: 0.1, back_steps: 8, move_steps: 4}
+      # backs at 0.2 for at most 5 actions until the barrier is on (as identify's probe)
+      config: {near: 0.8, speed: 0.3, back_speed: 0.2, back_steps: 5, move_steps: 4}
     - type: release
-      config: {near: 0.95, speed: 0.3, back_speed: 0.3, move_steps: 4, abort_lost: true}
+      # retreats 2 actions after dropping (5 before); wall evidence above 0.25 starts it
+      config: {near: 0.95, speed: 0.3, back_speed: 0.3, move_steps: 4, abort_lost: true,
+               threshold: 0.25, retreat_steps: 2}
+      # Active only while an object is held: barrier, fingers closed and identify's wall
+      # evidence all needed (ir[0:6], barrier, gripper_state[2], object_class[2], previous
+      # activation, bias). The preset's genes weigh the fingers as the barrier, so an object
+      # between open, lowered fingers and a wall in front made release win and do nothing
+      # (it waits for a held object) while it inhibited every other module.
+      activation: {params: [0, 0, 0, 0, 0, 0, 4, 0, 4, 0, 4, 0, -9]}
   links:
     - {from: recharge, to: wander}
     - {from: recharge, to: follow_light}
