@@ -113,3 +113,19 @@ def test_release_needs_a_held_object_and_a_wall():
         r.reset(1)
         phases, _ = drive(r, Bench(1, 0.08, 0.0, fingers, barrier), cls, 5, grasp=False)
         assert set(phases) == {"idle"}
+
+
+def test_release_with_abort_lost_gives_up_an_approach_where_nothing_is_sensed():
+    # the wall leaves the IR (d past 0.1 m: every reading 0) while the robot approaches it
+    for abort_lost in (True, False):
+        r = RELEASE(activation_params=np.r_[np.zeros(12), 10.0], abort_lost=abort_lost)
+        r.reset(1)
+        bench = Bench(1, d=0.08, arm=0.0, fingers=1.0, barrier=True)
+        drive(r, bench, [0.1, 0.9], 1, grasp=False)
+        assert r.generator.phase_names() == ["approach"]
+        bench.d[:] = 0.2  # and identify's wall evidence with it
+        phases, _ = drive(r, bench, [0.0, 0.0], 40, grasp=False)
+        if abort_lost:  # back to idle at once, the object still held
+            assert set(phases) == {"idle"} and bench.barrier.all()
+        else:  # the approach times out and the object is dropped in the open
+            assert "open" in phases and not bench.barrier.any()

@@ -120,3 +120,24 @@ def test_adaptive_wander_learns_to_go_straight_and_fast():
     assert abs(speeds[:5].mean()) < 0.3  # starts at zero weights: noise around 0
     assert speeds[-200:].mean() > 0.5
     assert speeds[-200:].mean() > speeds[:50].mean() + 0.2
+
+
+def test_identify_with_hypothesis_near_says_graspable_only_close_up_and_wall_at_any_distance():
+    m = IDENTIFY(activation_params=[0.0] * 10 + [-10.0], hypothesis_near=True)  # never active
+    m.reset(3)
+    ir = np.zeros((3, 8))
+    ir[0, 2] = 0.3  # something far: weak readings
+    ir[1, 2] = 0.9  # something at the hypothesis distance (near, 0.5 by default)
+    for graspable in (True, False):
+        m.generator.import_state({"weights": np.r_[np.zeros(8), 2.0 if graspable else -2.0]})
+        _, _, sig = m.step({"ir": ir, "barrier": np.zeros((3, 1)),
+                            "gripper_state": np.zeros((3, 2))})
+        cls = sig["identify.object_class"]
+        assert cls[2].tolist() == [0.0, 0.0]  # nothing there
+        assert cls[0, 0] == 0.0  # far: no graspable evidence, whatever the classifier says
+        assert np.isclose(cls[0, 1], 1.0 - sigmoid_of(2.0 if graspable else -2.0))
+        assert np.isclose(cls[1].sum(), 1.0) and (cls[1, 0] > 0.8) == graspable
+
+
+def sigmoid_of(x: float) -> float:
+    return float(1.0 / (1.0 + np.exp(-x)))
