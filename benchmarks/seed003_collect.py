@@ -67,7 +67,7 @@ def readapt_curves(batch: int = 8) -> dict[str, np.ndarray]:
     curves = {}
     for learning in ("on", "off"):
         experiment = load_hand_set(
-            "readapt_identify", (f"architecture.modules.identify.config.learning={learning}",))
+            "readapt_identify", (f"architecture.modules.identify.config.learning='{learning}'",))
         with experiment.make_world(batch) as world:
             controller = experiment.make_controller()
             learner = next(m for m in controller.modules if m.name == "identify").generator
