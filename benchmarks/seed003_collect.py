@@ -86,7 +86,7 @@ def readapt_curves(batch: int = 8) -> dict[str, np.ndarray]:
 
 def readapt_png(curves: dict[str, np.ndarray], path: Path) -> Path:
     """Fig. 1.21's curve: the performance indicator over the life, learning on and frozen."""
-    dt = load_experiment("readapt_identify").plan().control_dt
+    dt = load_experiment("readapt_identify").spec.episode.control_dt or 0.0
     fig, ax = plt.subplots(figsize=(7, 3.6))
     for learning, curve in curves.items():
         label = "learning during life" if learning == "on" else "learning frozen"
