@@ -128,8 +128,12 @@ class Layout:
     @classmethod
     def of(cls, spec: EpisodeSpec) -> Layout:
         channels, actuators = interface(spec.world)
-        widths = {a: _actuator(a)[0] for a in actuators}
-        return cls(_slices(channels), _slices(widths))
+        return cls.of_widths(channels, {a: _actuator(a)[0] for a in actuators})
+
+    @classmethod
+    def of_widths(cls, channels: Mapping[str, int], actuators: Mapping[str, int]) -> Layout:
+        """Channels and actuators laid end to end in the order given."""
+        return cls(_slices(channels), _slices(actuators))
 
     def observation(self, readings: Mapping[str, np.ndarray]) -> np.ndarray:
         """``(P, O)`` float64 from ``{channel: (P, width)}``."""

@@ -1,15 +1,22 @@
 """The robots of a scene as a PettingZoo ParallelEnv: PettingZoo's API test, each agent
-scored alone, and an agent that dies leaves while the others go on."""
+scored alone, an agent that dies leaves while the others go on, and the pursuit's rewards
+for predator and prey."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
+import yaml
 from pettingzoo.test import parallel_api_test
 
 from evosub.adapters.pettingzoo_env import PAIR, EvosubParallelEnv
 from evosub.spec.scenes import load_scene
+from evosub.worlds.contact import TOLERANCE
 from evosub.worlds.tasks import PhiTask
+
+ROOT = Path(__file__).resolve().parents[2]
 
 
 @pytest.mark.parametrize("engine", ["kinematic", "pybullet"])
@@ -84,3 +91,43 @@ def test_the_predator_prey_arena_is_an_environment_of_two_agents():
         assert moved[1] > 1.5 * moved[0] > 0  # the prey's wheels turn twice as fast
     finally:
         env.close()
+
+
+def test_the_pursuit_pays_predator_and_prey_the_task_s_rewards_and_ends_at_contact(tmp_path):
+    """A hand-made contact episode: the two robots start facing each other on the arena's
+    middle line (no random heading) and drive flat out. Until their bodies touch (centres no
+    farther apart than their radii and the contact tolerance, checked here from the poses)
+    nobody is terminated; at the step t they touch both are, and the rewards are the pursuit's
+    — the predator 0 and then 1 − t/life, the prey 1 (its fitness while uncaught) and then
+    t/life − 1 — so each side's rewards add up to its fitness: 1 − t/life and t/life."""
+    scene = yaml.safe_load((ROOT / "worlds" / "scenes" / "predator_prey.yaml").read_text())
+    for robot in scene["robots"]:
+        del robot["randomise"]
+    path = tmp_path / "head_on.yaml"
+    path.write_text(yaml.safe_dump(scene))
+    life = 60
+    env = EvosubParallelEnv(scene=path, task="pursuit", steps=life)
+    try:
+        env.reset(seed=2)
+        reach = sum(r.model.radius for r in env.spec_.world.robots) + TOLERANCE
+        got: dict[str, list[float]] = {"robot_0": [], "robot_1": []}
+        gaps, t = [], 0
+        while env.agents:
+            _, rewards, terminations, truncations, _ = env.step(
+                {a: np.ones(2) for a in env.agents})
+            t += 1
+            for agent, reward in rewards.items():
+                got[agent].append(reward)
+            xy = env.world.poses()[0, :, :2]
+            gaps.append(float(np.hypot(*(xy[0] - xy[1]))))
+            touching = gaps[-1] <= reach
+            assert terminations == {"robot_0": touching, "robot_1": touching}, (t, gaps[-1])
+            assert not any(truncations.values()) or t == life
+        fitness = env.fitness()
+    finally:
+        env.close()
+    assert 2 < t < life and gaps[-2] > reach  # they met head-on, well before the life limit
+    assert np.all(np.diff(gaps) < 0)  # closing in every step
+    assert got["robot_0"] == pytest.approx([0.0] * (t - 1) + [1 - t / life], abs=1e-12)
+    assert got["robot_1"] == pytest.approx([1.0] + [0.0] * (t - 2) + [t / life - 1], abs=1e-12)
+    assert fitness == pytest.approx([1 - t / life, t / life], abs=1e-12)

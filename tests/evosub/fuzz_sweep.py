@@ -123,11 +123,14 @@ def warm_up() -> None:
             cli_main(["validate", str(path)])
 
 
-def sweep(shard: int, shards: int, out: Path, tmp: Path, first: int = 0) -> dict[str, int]:
+def sweep(shard: int, shards: int, out: Path, tmp: Path, first: int = 0,
+          may_accept: bool = False) -> dict[str, int]:
     warm_up()
     counts: dict[str, int] = {}
     variants = all_variants()
     order = random.Random(16).sample(range(len(variants)), len(variants))
+    if may_accept:  # only the variants a valid file can come from: where "valid" answers live
+        order = [i for i in order if not variants[i].must_refuse]
     with out.open("w", encoding="utf-8") as log:
         for i in order[first:][shard::shards]:
             variant = variants[i]
@@ -151,10 +154,12 @@ def main() -> int:
     parser.add_argument("--out", type=Path, required=True, help="JSON lines, one per variant")
     parser.add_argument("--first", type=int, default=0,
                         help="skip this many variants of the order (a sweep continued)")
+    parser.add_argument("--may-accept", action="store_true",
+                        help="only the variants the CLI may accept (must_refuse false)")
     args = parser.parse_args()
     shard, shards = (int(x) for x in args.shard.split("/"))
     with tempfile.TemporaryDirectory() as tmp:
-        counts = sweep(shard, shards, args.out, Path(tmp), args.first)
+        counts = sweep(shard, shards, args.out, Path(tmp), args.first, args.may_accept)
     print(json.dumps(counts, sort_keys=True))
     return 0
 

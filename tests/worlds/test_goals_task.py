@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from evosub.worlds.tasks import GoalsTask, StraightAvoidTask, TaskError
+from evosub.worlds.tasks import GoalsTask, StraightAvoidTask, TaskError, task_params
 
 
 def _goal_events(reached, left, collision):
@@ -57,3 +57,18 @@ def test_straight_avoid_rewards_full_speed_straight_and_costs_tenfold_per_collis
     straight_turning = 0.75 * (1 - np.sqrt(0.25))
     np.testing.assert_allclose(task.fitness(), [1.0, straight_turning, 0.0, (4 - 10) / 4])
     assert task.collisions.tolist() == [0, 0, 0, 1]
+
+
+@pytest.mark.parametrize(("task", "params", "expected"), [
+    ("goals", {"full": 0.0}, "goals.full: got 0.0 (expected > 0)"),
+    ("goals", {"deadlock_steps": 0}, "goals.deadlock_steps: got 0 (expected an integer >= 1)"),
+    ("goals", {"deadlock_distance": -1.0}, "(expected a distance >= 0)"),
+    ("straight_avoid", {"penalty": -1.0}, "straight_avoid.penalty: got -1.0 (expected >= 0)"),
+    ("pursuit", {"predator": -1}, "pursuit.predator: got -1 (expected a robot index >= 0)"),
+    ("fleet_avoid", {"distance": 0.0}, "(expected both > 0)"),
+])
+def test_an_out_of_range_task_parameter_says_what_was_expected(task, params, expected):
+    """The fuzz sweep found three of these refused without saying what was expected."""
+    with pytest.raises(TaskError) as caught:
+        task_params(task, params)
+    assert expected in str(caught.value)

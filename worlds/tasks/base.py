@@ -59,7 +59,7 @@ class Task:
 
     def __post_init__(self) -> None:
         if self.life < 1:
-            raise TaskError(f"life must be >= 1, got {self.life}")
+            raise TaskError(f"life: got {self.life} (expected an integer >= 1)")
 
     def reset(self, batch: int, bounds: Bounds | None = None) -> None:
         """Start a new episode for ``batch`` entries (``bounds``: the arena's)."""

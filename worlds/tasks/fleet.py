@@ -56,8 +56,8 @@ class FleetTask(Task):
     def __post_init__(self) -> None:
         super().__post_init__()
         if not self.distance > 0 or not self.top_speed > 0:
-            raise TaskError(f"distance and top_speed must be > 0, got {self.distance} and "
-                            f"{self.top_speed}")
+            raise TaskError(f"fleet distance and top_speed: got {self.distance} and "
+                            f"{self.top_speed} (expected both > 0)")
         self._score = np.zeros((0, 0))
         self._alive = np.zeros((0, 0), dtype=bool)
 

@@ -27,7 +27,7 @@ class StraightAvoidTask(Task):
     def __post_init__(self) -> None:
         super().__post_init__()
         if self.penalty < 0:
-            raise TaskError(f"straight_avoid.penalty must be >= 0, got {self.penalty}")
+            raise TaskError(f"straight_avoid.penalty: got {self.penalty} (expected >= 0)")
 
     def reset(self, batch: int, bounds: Bounds | None = None) -> None:
         super().reset(batch, bounds)
@@ -76,12 +76,13 @@ class GoalsTask(Task):
     def __post_init__(self) -> None:
         super().__post_init__()
         if self.full <= 0:
-            raise TaskError(f"goals.full must be > 0, got {self.full}")
+            raise TaskError(f"goals.full: got {self.full} (expected > 0)")
         if self.deadlock_steps < 1:
-            raise TaskError(f"goals.deadlock_steps must be >= 1, got {self.deadlock_steps}")
+            raise TaskError(f"goals.deadlock_steps: got {self.deadlock_steps} "
+                            "(expected an integer >= 1)")
         if self.deadlock_distance < 0:
-            raise TaskError(f"goals.deadlock_distance must be >= 0, got "
-                            f"{self.deadlock_distance}")
+            raise TaskError(f"goals.deadlock_distance: got {self.deadlock_distance} "
+                            "(expected a distance >= 0)")
 
     def reset(self, batch: int, bounds: Bounds | None = None) -> None:
         super().reset(batch, bounds)

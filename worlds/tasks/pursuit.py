@@ -54,7 +54,7 @@ class PursuitTask(Task):
     def __post_init__(self) -> None:
         super().__post_init__()
         if self.predator < 0:
-            raise TaskError(f"pursuit.predator must be a robot index >= 0, got {self.predator}")
+            raise TaskError(f"pursuit.predator: got {self.predator} (expected a robot index >= 0)")
 
     def reset(self, batch: int, bounds: Bounds | None = None) -> None:
         super().reset(batch, bounds)
