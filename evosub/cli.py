@@ -21,6 +21,7 @@ import numpy as np
 from evosub import __version__
 from evosub.commands.arguments import Parser, add_commands
 from evosub.errors import SpecError
+from evosub.pipes import quiet_exit, stdout_closed
 from evosub.registry import allow_packages
 
 EXIT_BAD_INPUT = 2
@@ -230,13 +231,24 @@ def _parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``evosub`` console script."""
+    try:
+        return _main(argv)
+    except BrokenPipeError:  # the help, a command's output, or the final flush
+        if not stdout_closed():
+            raise  # another pipe (a worker's), not the reader of our output gone
+        return quiet_exit()
+
+
+def _main(argv: list[str] | None) -> int:
     args = _parser().parse_args(argv)
     func: Callable[[argparse.Namespace], int] = args.func
     _log_to_stderr(logging.INFO if args.verbose else logging.WARNING)
     if getattr(args, "allow_module", None):
         allow_packages(args.allow_module)
     try:
-        return func(args)
+        code = func(args)
+        sys.stdout.flush()  # a closed pipe shows here, not in the interpreter's exit
+        return code
     except SpecError as exc:
         print(str(exc), file=sys.stderr)
         return EXIT_BAD_INPUT
