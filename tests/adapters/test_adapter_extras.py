@@ -16,6 +16,7 @@ BLOCK = "import sys; sys.modules[{lib!r}] = None; "  # importing lib now fails
 @pytest.mark.parametrize("module, lib, extra", [
     ("evosub.adapters.gym_env", "gymnasium", "gym"),
     ("evosub.adapters.pettingzoo_env", "pettingzoo", "gym"),
+    ("evosub.adapters.fleet_env", "pettingzoo", "gym"),
     ("evosub.adapters.bt", "py_trees", "bt"),
     ("evosub.adapters.ros2", "rclpy", "ros2"),
     ("evosub.adapters.ray_backend", "ray", "ray"),
