@@ -74,9 +74,8 @@ class EvosubParallelEnv(ParallelEnv):  # type: ignore[misc]
                  engine: str = "kinematic", render_mode: str | None = None) -> None:
         self.spec_: EpisodeSpec = episode_spec(scene=scene, task=task, steps=steps,
                                                engine=engine)
-        if render_mode not in self.metadata["render_modes"] + [None]:
-            raise ValueError(f"render_mode {render_mode!r} is not available "
-                             f"({', '.join(self.metadata['render_modes']) or 'none'})")
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"render_mode {render_mode!r} is not available (rgb_array)")
         self.render_mode = render_mode
         self.layout = Layout.of(self.spec_)
         world = self.spec_.world
