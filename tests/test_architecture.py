@@ -21,7 +21,7 @@ ROOT = Path(__file__).resolve().parent.parent
 # import name prefix -> the folder it lives in
 FOLDERS = {
     "evosub.errors": "leaves", "evosub.registry": "leaves", "evosub.files": "leaves",
-    "evosub.faults": "leaves",
+    "evosub.faults": "leaves", "evosub.pipes": "leaves",
     "evosub.genomes": "genomes", "evosub.behaviours": "behaviours",
     "evosub.arbitration": "arbitration", "evosub.evolution": "evolution",
     "evosub.robots": "robots", "evosub.worlds": "worlds", "evosub.spec": "spec",
@@ -30,7 +30,7 @@ FOLDERS = {
 }
 SOURCES = {
     "leaves": ["evosub/errors.py", "evosub/registry.py", "evosub/files.py",
-               "evosub/faults.py"],
+               "evosub/faults.py", "evosub/pipes.py"],
     "genomes": ["genomes"], "behaviours": ["behaviours"], "arbitration": ["arbitration"],
     "evolution": ["evolution"], "robots": ["robots"], "worlds": ["worlds"],
     "spec": ["evosub/spec"], "plots": ["evosub/plots"], "run": ["evosub/run"],
