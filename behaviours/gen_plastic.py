@@ -135,6 +135,7 @@ class PlasticGenerator(Generator):
         present = np.ones((self.n_post, self.n_pre), dtype=bool)
         present[: self.n_hidden, self.n_in + self.n_hidden :] = False  # hidden: no motor inputs
         self.present = present
+        self._dense = bool(present.all())
         self.n_syn = int(present.sum())
         self.fields = self._fields()
         self.n_params = self.n_syn * len(self.fields)
@@ -246,7 +247,13 @@ class PlasticGenerator(Generator):
         return sigmoid(self.gain * 0.5 * d * (1.0 + np.exp(np.minimum(2.0 * d * m, 50.0))))
 
     def __call__(self, inputs: Mapping[str, np.ndarray], control: np.ndarray) -> GeneratorOutput:
-        """Propagate hidden then motors, then let the synapses change."""
+        """Propagate hidden then motors, then let the synapses change.
+
+        A network whose every (post, pre) pair has a synapse (``_dense``: no hidden layer)
+        lays its synapses out as a reshape, not a masked scatter, and one without modulatory
+        synapses skips their all-zero sums: the same numbers in the same order, less work per
+        step (the co-evolution runs step this every 100 ms for thousands of meetings).
+        """
         p = control.shape[0]
         x_in = self._input_matrix(inputs, p)
         w = self.weights
@@ -256,31 +263,53 @@ class PlasticGenerator(Generator):
             u = self.random.uniform(self.n_syn)
             w = np.clip(w + self.noise * (2.0 * u - 1.0), 0.0, 1.0)
         self.effective = np.broadcast_to(w, (p, self.n_syn)).copy()
-        sw = np.zeros((p, self.n_post, self.n_pre))
-        sw[:, self.present] = self.sign * self.effective
-        mod = np.zeros((p, self.n_post, self.n_pre), dtype=bool)
-        mod[:, self.present] = np.broadcast_to(self.modulatory, (p, self.n_syn))
-        prev_h = self.outputs[:, : self.n_hidden]
+        sw = self._layout(self.sign * self.effective, p)
+        mod = None
+        if self.two_component:
+            mod = self._layout(np.broadcast_to(self.modulatory, (p, self.n_syn)), p)
         prev_m = self.outputs[:, self.n_hidden :]
         tail = [prev_m] if self.recurrent_outputs else []
-        pre_h = np.concatenate([x_in, prev_h, *tail], axis=1)
-        h = self._neurons(sw[:, : self.n_hidden], mod[:, : self.n_hidden], pre_h)
-        pre_m = np.concatenate([x_in, h, *tail], axis=1)
-        motors = self._neurons(sw[:, self.n_hidden :], mod[:, self.n_hidden :], pre_m)
+        if self.n_hidden:
+            pre_h = np.concatenate([x_in, self.outputs[:, : self.n_hidden], *tail], axis=1)
+            h = self._neurons(sw[:, : self.n_hidden],
+                              None if mod is None else mod[:, : self.n_hidden], pre_h)
+            pre_m = np.concatenate([x_in, h, *tail], axis=1)
+        else:
+            h = np.empty((p, 0))
+            pre_m = pre_h = np.concatenate([x_in, *tail], axis=1)
+        motors = self._neurons(sw[:, self.n_hidden :],
+                               None if mod is None else mod[:, self.n_hidden :], pre_m)
         self.outputs = np.concatenate([h, motors], axis=1)
         if self.synapse == "hebb":
             pre = np.concatenate(
                 [np.broadcast_to(pre_h[:, None, :], (p, self.n_hidden, self.n_pre)),
                  np.broadcast_to(pre_m[:, None, :], (p, 2, self.n_pre))], axis=1
-            )[:, self.present]
+            )
             post = np.broadcast_to(self.outputs[:, :, None], (p, self.n_post, self.n_pre))
-            post = post[:, self.present]
+            pre, post = self._synapses(pre, p), self._synapses(post, p)
             dw = hebb_delta(np.broadcast_to(self.rule, (p, self.n_syn)), self.weights, pre, post)
             self.weights = np.clip(self.weights + self.rate * dw, 0.0, 1.0)
         return GeneratorOutput({"wheels": 2.0 * motors - 1.0})
 
-    def _neurons(self, sw: np.ndarray, mod: np.ndarray, pre: np.ndarray) -> np.ndarray:
+    def _layout(self, per_synapse: np.ndarray, p: int) -> np.ndarray:
+        """``(P, n_syn)`` -> ``(P, n_post, n_pre)``, absent pairs 0 (False)."""
+        if self._dense:
+            return per_synapse.reshape(p, self.n_post, self.n_pre)
+        out = np.zeros((p, self.n_post, self.n_pre), dtype=per_synapse.dtype)
+        out[:, self.present] = per_synapse
+        return out
+
+    def _synapses(self, per_pair: np.ndarray, p: int) -> np.ndarray:
+        """``(P, n_post, n_pre)`` -> ``(P, n_syn)``: the pairs that have a synapse."""
+        if self._dense:
+            return per_pair.reshape(p, self.n_syn)
+        return per_pair[:, self.present]
+
+    def _neurons(self, sw: np.ndarray, mod: np.ndarray | None, pre: np.ndarray) -> np.ndarray:
         contrib = sw * pre[:, None, :]
+        if mod is None:  # driving synapses only: the modulatory sum is 0 and never read
+            d = contrib.sum(axis=2)
+            return self._activate(d, np.zeros_like(d))
         d = np.where(mod, 0.0, contrib).sum(axis=2)
         m = np.where(mod, contrib, 0.0).sum(axis=2)
         return self._activate(d, m)

@@ -148,6 +148,10 @@ def play_meeting(
     obs = world.reset(world_seeds)
     for (_, policy), streams in zip(policies, rngs):
         policy.reset(batch, streams, scope="epoch")
+    # An engine that can leave settled entries unstepped (KinematicWorld.hold) is told
+    # which are, in the epoch's last trial only: before it, an entry's controller state
+    # carries into the next trial, and must see what it would have seen.
+    hold = getattr(world, "hold", None)
     t = 0
     for trial, length in enumerate(plan.trial_steps):
         if trial > 0:
@@ -162,9 +166,14 @@ def play_meeting(
             score.start_trial(trial, side)
             if score.needs_poses:
                 score.see_poses(world.poses())
+        last = trial == len(plan.trial_steps) - 1
         for _ in range(length):
-            if score is not None and score.done().all():
-                break  # no role's fitness can change in this trial any more
+            if score is not None:
+                done = score.done()
+                if done.all():
+                    break  # no role's fitness can change in this trial any more
+                if last and hold is not None and done.any():
+                    hold(done)  # settled meetings: nothing they do now is ever scored
             parts = [policy.step(robot_view(obs, r)) for r, policy in policies]
             commands = _commands(world, robots, parts)
             obs = world.step(commands)

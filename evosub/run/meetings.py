@@ -99,8 +99,7 @@ class MeetingEvaluator:
 
     def _ensure(self, batch: int) -> tuple[World, list[Controller]]:
         if self._world is not None and self._world.batch != batch:
-            self._world.close()
-            self._world = None
+            self.close()  # the controllers hold the old batch's state and links too
         if self._world is None:
             self._world = make_world(self.setup.world, batch, self.setup.engine)
         if self._controllers is None:

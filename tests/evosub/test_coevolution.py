@@ -324,3 +324,25 @@ def test_a_task_that_is_not_per_robot_is_scored_once_per_role_from_its_robot_s_v
     play_meeting(world, [(0, controller)], seeds, setup.plan, score)
     world.close()
     assert np.array_equal(score.fitness()[:, 0], met[:, 0])
+
+
+def test_settled_meetings_are_held_without_changing_a_number(monkeypatch):
+    """R4's meetings end at contact; the kinematic world then leaves them unstepped
+    (``KinematicWorld.hold``), and every role's fitness is what it was without that. The
+    evaluator also takes one batch size after another (it once kept the controllers of the
+    first size and refused the second)."""
+    from evosub.worlds.kinematic import KinematicWorld
+
+    experiment = load_roles_experiment(ROOT / "experiments" / "predator_prey_genetic.yaml")
+    setup = meeting_setup(experiment)
+    chunk = _chunk(setup, 24, seed=3)
+    genes = [(g > 0).astype(float) for g in chunk.genes]  # bits
+    evaluator = MeetingEvaluator(setup)
+    first = evaluator.play([g[:5] for g in genes], chunk.seeds[:5])
+    held = evaluator.play(genes, chunk.seeds)
+    np.testing.assert_array_equal(held[:5], first)
+    caught = held[:, 0] > 0.0  # the predator scores 1 - TtC/500: above 0 only after contact
+    assert caught.any() and not caught.all()
+    monkeypatch.setattr(KinematicWorld, "hold", None)
+    stepped = MeetingEvaluator(setup).play(genes, chunk.seeds)
+    np.testing.assert_array_equal(held, stepped)

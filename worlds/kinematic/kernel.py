@@ -111,7 +111,7 @@ def _zones(x: float, y: float, p: int, k: int, enabled: np.ndarray, zones: np.nd
 
 @njit(cache=True, error_model="numpy")
 def advance(
-    move: bool, wheels: np.ndarray, pose: np.ndarray, battery: np.ndarray,
+    move: bool, active: np.ndarray, wheels: np.ndarray, pose: np.ndarray, battery: np.ndarray,
     on_charger: np.ndarray, objs: np.ndarray, grip: np.ndarray, gripi: np.ndarray,
     zone_on: np.ndarray, rng: np.ndarray, cache: np.ndarray, solids: np.ndarray, n_fixed: int,
     robots: np.ndarray, ir_ends: np.ndarray, ir_table: np.ndarray, sensor_axes: np.ndarray,
@@ -122,6 +122,9 @@ def advance(
     barrier: np.ndarray, gstate: np.ndarray, collision: np.ndarray, inside: np.ndarray,
 ) -> None:
     """One control step of every entry (``move``), or only the sensing (a reset).
+
+    Entries whose ``active`` is false are skipped altogether (nothing of theirs is read or
+    written: the caller keeps their old readings) — a meeting whose outcome is settled.
 
     ``wheels`` (a copy of the commands) is made into the commands applied, in place.
     ``cache[p, k]`` carries from one call to the next the cosine and sine of each
@@ -142,6 +145,8 @@ def advance(
     busy = np.empty(n_robots, np.bool_)
     has_gripper = robots[:, RGRIP].any()
     for p in range(pose.shape[0]):
+        if not active[p]:
+            continue
         for j in range(n_obj):
             row = n_fixed + j
             half = 0.5 * (solids[row, SZHI] - solids[row, SZLO])

@@ -49,6 +49,7 @@ class KinematicWorld(SceneWorld):
         self._gripi[..., GRASPED:] = 0
         self._rng = np.zeros((batch, 4), dtype=np.uint64)
         self._cache = np.ones((*shape, 3))  # cos, sin of each heading; anything near
+        self._held = np.zeros(batch, dtype=bool)  # entries step() leaves as they are (hold)
 
     # -- life cycle ---------------------------------------------------------------------
     def reset(
@@ -61,6 +62,7 @@ class KinematicWorld(SceneWorld):
         being restarted.
         """
         todo = self._entries(seeds, mask)
+        self._held = self._held & ~todo
         for i in np.flatnonzero(todo).tolist():
             self._rng[i] = state_of(np.random.default_rng(seeds[i]))
         # worlds.placement's start_poses and scatter, compiled, on the same streams
@@ -72,20 +74,37 @@ class KinematicWorld(SceneWorld):
         if todo.all():
             return self._advance(False)
         before, streams = self._obs, self._rng[~todo].copy()
-        fresh_obs = self._advance(False)
+        fresh_obs = self._advance(False, everyone=True)
         self._rng[~todo] = streams  # the others drew noise in the kernel: undo that
         return self._keep_others(todo, before, fresh_obs)
+
+    def hold(self, mask: np.ndarray) -> None:
+        """Leave the entries of ``mask`` as they are from the next ``step`` on, until their
+        next ``reset``: no motion, no noise drawn, the same readings and events.
+
+        For an entry whose outcome is settled (a pursuit that ended in contact, while the
+        rest of the batch plays on): skipping it changes nothing that can still be scored,
+        and its own stream stays untouched, so every other entry is as it was.
+        """
+        mask = np.asarray(mask, dtype=bool)
+        if mask.shape != (self.batch,):
+            raise ValueError(f"hold mask must be ({self.batch},), got {mask.shape}")
+        self._held = mask.copy()
 
     def step(self, commands: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
         """Advance every entry by one control step (the commands of ``World.step``)."""
         wheels = self._wheel_commands(commands)
+        applied = self._wheels  # a held entry keeps the commands it last applied
         # a fresh copy: the kernel makes it the commands applied (NaN 0, clipped, an
         # empty battery's zeroed), as World.step does in numpy
         self._wheels = np.array(wheels, dtype=float, order="C")
         if self._has_gripper:
             self._target_grippers(commands.get("gripper"), self._battery <= 0.0)
         self.steps += 1
-        return self._advance(True)
+        if not self._held.any():
+            return self._advance(True)
+        self._wheels[self._held] = applied[self._held]
+        return self._advance(True, everyone=False)
 
     def _target_grippers(self, targets: np.ndarray | None, empty: np.ndarray) -> None:
         """``GripperBank.command`` and the empty-battery freeze of ``World._move_grippers``."""
@@ -127,9 +146,16 @@ class KinematicWorld(SceneWorld):
         return self._pose[..., :2]
 
     # -- internals ----------------------------------------------------------------------
-    def _advance(self, move: bool) -> dict[str, np.ndarray]:
-        """Call the kernel with fresh output arrays; keep them as the new readings."""
+    def _advance(self, move: bool, everyone: bool = True) -> dict[str, np.ndarray]:
+        """Call the kernel with fresh output arrays; keep them as the new readings.
+
+        Unless ``everyone``, the held entries (:meth:`hold`) are skipped and keep their last
+        readings, events and applied commands.
+        """
         b, r, lay = self.batch, self.n_robots, self._layout
+        held = None if everyone else self._held
+        if held is not None:
+            before = (self._obs, self._collision, self._inside)
         s = self.model.ir.count
         ir, light = np.empty((b, r, s)), np.empty((b, r, s))
         floor = np.empty((b, r, 1))
@@ -138,7 +164,8 @@ class KinematicWorld(SceneWorld):
         self._collision = np.empty((b, r), dtype=bool)
         self._inside = np.empty((b, r, len(self.zones.names)), dtype=bool)
         advance(
-            move, self._wheels, self._pose, self._battery, self._on_charger, self._objects,
+            move, np.ones(b, dtype=bool) if held is None else ~held,
+            self._wheels, self._pose, self._battery, self._on_charger, self._objects,
             self._grip, self._gripi, self._zone_enabled, self._rng, self._cache,
             lay.solids, len(lay.boxes) + len(lay.cylinders), lay.robots, lay.ir_ends, lay.ir_table,
             lay.sensor_axes,
@@ -152,5 +179,11 @@ class KinematicWorld(SceneWorld):
             self._obs.update({"barrier": barrier, "gripper_state": gstate})
         if "camera" in self.channels:
             self._obs["camera"] = camera
+        if held is not None:
+            obs, collision, inside = before
+            for key, value in self._obs.items():
+                value[held] = obs[key][held]
+            self._collision[held] = collision[held]
+            self._inside[held] = inside[held]
         return dict(self._obs)
 
