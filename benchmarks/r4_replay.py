@@ -51,13 +51,13 @@ def replay(run: Path, generation: int | None, tournaments: int,
     g = int(champs[0].generations[-1]) if generation is None else generation
     rows = [int(np.flatnonzero(c.generations == g)[0]) for c in champs]
     seed = experiment.spec.evolution.seed
+    task = setup.roles[0].task
     paths, scores = [], []
     for trial in range(tournaments):
         world = make_world(setup.world, 1, setup.engine)
         controllers = [r.controller() for r in setup.roles]
         for controller, role, champ, row in zip(controllers, setup.roles, champs, rows):
             install(controller, role.gmap, champ.genes[row][None].astype(np.float64))
-        task = setup.roles[0].task
         score = MeetingScore(lambda: task.build(life=setup.plan.steps), setup.robots, 1,
                              arena_bounds(setup.world.arena.segments()))
         poses: list[np.ndarray] = []
