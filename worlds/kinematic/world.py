@@ -34,6 +34,11 @@ Seed = int | np.random.SeedSequence
 class KinematicWorld(SceneWorld):
     """``batch`` copies of a scene; arrays are ``(batch, robots, width)`` (as ``BulletWorld``)."""
 
+    _wheels: np.ndarray
+    _obs: dict[str, np.ndarray]
+    _collision: np.ndarray
+    _inside: np.ndarray
+
     def __init__(self, scene: SceneSpec, batch: int = 1) -> None:
         super().__init__(scene, batch)
         self._gripper = np.array([r.gripper is not None for r in scene.robots])
