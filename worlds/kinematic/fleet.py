@@ -1,7 +1,9 @@
 """The fleet world's compiled step: steer, throttle, move, crash, reach waypoints, sense.
 
-One call per control step advances every entry of the batch (``FleetWorld``,
-``fleet_world.py``). Within an entry the robots move in ``substeps`` short hops, one robot after
+One call per control step (:func:`fleet_step`) advances every entry of the batch
+(``FleetWorld``, ``fleet_world.py``): commands are picked, robots moved, waypoints credited and
+every robot sensed entry by entry, so an entry's arrays stay in cache and no numpy
+temporaries are made between the phases. Within an entry the robots move in ``substeps`` short hops, one robot after
 another in index order, so a crash is found before a robot could pass through a wall one cell
 thick or through another robot; a robot that would overlap a solid cell or another robot (alive
 or dead) stays where it was and dies, and a living robot it ran into dies with it (the paper:
@@ -25,52 +27,124 @@ BTEAM, BTOP = 0, 1
 WX, WY, WR, WTEAM, WNEEDS = 0, 1, 2, 3, 4
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def _pick(cmd: np.ndarray, p: int, k: int) -> int:
+    """``argmax`` of one robot's command units, a non-finite unit counting as 0 (the first of
+    equal units wins, as ``numpy.argmax``)."""
+    arg, best = 0, -math.inf
+    for i in range(cmd.shape[2]):
+        v = cmd[p, k, i]
+        if not math.isfinite(v):
+            v = 0.0
+        if v > best:
+            arg, best = i, v
+    return arg
+
+
+@njit(cache=True, error_model="numpy")
+def _move_entry(p: int, pose: np.ndarray, vel: np.ndarray, alive: np.ndarray, steer: np.ndarray,
+                throttle: np.ndarray, bot: np.ndarray, turns: np.ndarray, speeds: np.ndarray,
+                response: float, radius: float, dt: float, substeps: int, solid: np.ndarray,
+                clear: np.ndarray, res: float, ox: float, oy: float, collision: np.ndarray,
+                walls: np.ndarray, near: np.ndarray, heading: np.ndarray) -> None:
+    """Entry ``p``: motors half-way (``response``) to the commanded turn and speed, then the
+    hops (``steer``, ``throttle``: the picked choices, ``(batch, robots)``).
+
+    Two tests are skipped where they cannot succeed, which leaves every result as it was:
+    the walls for a robot whose whole step stays inside the disc of free floor around its
+    cell (``walls[k]`` false: the clearance exceeds its radius plus the step's length), and a
+    pair whose distance at the start of the step exceeds two radii plus both steps
+    (``near[k, j]`` false). ``walls``, ``near`` and ``heading`` (cosine, sine) are scratch.
+    """
+    n_robots = pose.shape[1]
+    gap2 = (2.0 * radius) ** 2
+    for k in range(n_robots):
+        collision[p, k] = False
+        if not alive[p, k]:
+            vel[p, k, SPEED] = 0.0
+            vel[p, k, TURN] = 0.0
+            continue
+        target = min(speeds[throttle[p, k]], bot[k, BTOP])
+        vel[p, k, SPEED] += response * (target - vel[p, k, SPEED])
+        vel[p, k, TURN] += response * (turns[steer[p, k]] - vel[p, k, TURN])
+        pose[p, k, 2] += vel[p, k, TURN]
+    for k in range(n_robots):
+        heading[k, 0], heading[k, 1] = math.cos(pose[p, k, 2]), math.sin(pose[p, k, 2])
+        reach = vel[p, k, SPEED] * dt
+        cx = int(math.floor((pose[p, k, 0] - ox) / res))
+        cy = int(math.floor((pose[p, k, 1] - oy) / res))
+        inside = 0 <= cx < solid.shape[1] and 0 <= cy < solid.shape[0]
+        walls[k] = not inside or (clear[cy, cx] - 1) * res < radius + reach
+        for j in range(k):
+            dx, dy = pose[p, k, 0] - pose[p, j, 0], pose[p, k, 1] - pose[p, j, 1]
+            span = 2.0 * radius + reach + vel[p, j, SPEED] * dt
+            near[k, j] = near[j, k] = dx * dx + dy * dy < span * span
+    for _ in range(substeps):
+        for k in range(n_robots):
+            if not alive[p, k] or vel[p, k, SPEED] == 0.0:
+                continue
+            hop = vel[p, k, SPEED] * dt / substeps
+            x = pose[p, k, 0] + hop * heading[k, 0]
+            y = pose[p, k, 1] + hop * heading[k, 1]
+            crashed = walls[k] and disc_hits(solid, clear, res, ox, oy, x, y, radius)
+            for j in range(n_robots):
+                if j == k or not near[k, j]:
+                    continue
+                dx, dy = x - pose[p, j, 0], y - pose[p, j, 1]
+                if dx * dx + dy * dy < gap2:
+                    crashed = True
+                    if alive[p, j]:
+                        alive[p, j] = False
+                        collision[p, j] = True
+                        vel[p, j, SPEED] = 0.0
+            if crashed:
+                alive[p, k] = False
+                collision[p, k] = True
+                vel[p, k, SPEED] = 0.0
+            else:
+                pose[p, k, 0], pose[p, k, 1] = x, y
+    for k in range(n_robots):
+        if not alive[p, k]:
+            vel[p, k, TURN] = 0.0
+
+
 @njit(cache=True, error_model="numpy")
 def fleet_move(pose: np.ndarray, vel: np.ndarray, alive: np.ndarray, steer: np.ndarray,
                throttle: np.ndarray, bot: np.ndarray, turns: np.ndarray, speeds: np.ndarray,
                response: float, radius: float, dt: float, substeps: int, solid: np.ndarray,
                clear: np.ndarray, res: float, ox: float, oy: float, collision: np.ndarray) -> None:
-    """Motors half-way (``response``) to the commanded turn and speed, then the hops."""
-    n_robots = pose.shape[1]
-    gap2 = (2.0 * radius) ** 2
+    """Every entry's motion (:func:`_move_entry`)."""
+    n = pose.shape[1]
+    walls, near = np.empty(n, np.bool_), np.empty((n, n), np.bool_)
+    heading = np.empty((n, 2))
     for p in range(pose.shape[0]):
-        for k in range(n_robots):
-            collision[p, k] = False
-            if not alive[p, k]:
-                vel[p, k, SPEED] = 0.0
-                vel[p, k, TURN] = 0.0
-                continue
-            target = min(speeds[throttle[p, k]], bot[k, BTOP])
-            vel[p, k, SPEED] += response * (target - vel[p, k, SPEED])
-            vel[p, k, TURN] += response * (turns[steer[p, k]] - vel[p, k, TURN])
-            pose[p, k, 2] += vel[p, k, TURN]
-        for _ in range(substeps):
-            for k in range(n_robots):
-                if not alive[p, k] or vel[p, k, SPEED] == 0.0:
-                    continue
-                hop = vel[p, k, SPEED] * dt / substeps
-                x = pose[p, k, 0] + hop * math.cos(pose[p, k, 2])
-                y = pose[p, k, 1] + hop * math.sin(pose[p, k, 2])
-                crashed = disc_hits(solid, clear, res, ox, oy, x, y, radius)
-                for j in range(n_robots):
-                    if j == k:
-                        continue
-                    dx, dy = x - pose[p, j, 0], y - pose[p, j, 1]
-                    if dx * dx + dy * dy < gap2:
-                        crashed = True
-                        if alive[p, j]:
-                            alive[p, j] = False
-                            collision[p, j] = True
-                            vel[p, j, SPEED] = 0.0
-                if crashed:
-                    alive[p, k] = False
-                    collision[p, k] = True
-                    vel[p, k, SPEED] = 0.0
-                else:
-                    pose[p, k, 0], pose[p, k, 1] = x, y
-        for k in range(n_robots):
-            if not alive[p, k]:
-                vel[p, k, TURN] = 0.0
+        _move_entry(p, pose, vel, alive, steer, throttle, bot, turns, speeds, response, radius,
+                    dt, substeps, solid, clear, res, ox, oy, collision, walls, near, heading)
+
+
+@njit(cache=True, error_model="numpy")
+def _waypoints_entry(p: int, pose: np.ndarray, alive: np.ndarray, bot: np.ndarray,
+                     wps: np.ndarray, active: np.ndarray, visited: np.ndarray,
+                     reached: np.ndarray, completed: np.ndarray) -> None:
+    for k in range(pose.shape[1]):
+        reached[p, k] = False
+        completed[p, k] = False
+    for w in range(wps.shape[0]):
+        if not active[p, w]:
+            continue
+        count = 0
+        for k in range(pose.shape[1]):
+            if (alive[p, k] and not visited[p, w, k] and bot[k, BTEAM] != wps[w, WTEAM]
+                    and (pose[p, k, 0] - wps[w, WX]) ** 2 + (pose[p, k, 1] - wps[w, WY]) ** 2
+                    <= wps[w, WR] ** 2):
+                visited[p, w, k] = True
+                reached[p, k] = True
+            count += visited[p, w, k]
+        if count >= wps[w, WNEEDS]:
+            active[p, w] = False
+            for k in range(pose.shape[1]):
+                if visited[p, w, k]:
+                    completed[p, k] = True
 
 
 @njit(cache=True, error_model="numpy")
@@ -80,25 +154,7 @@ def fleet_waypoints(pose: np.ndarray, alive: np.ndarray, bot: np.ndarray, wps: n
     """Credit each living robot's first visit to an active goal of its team; deactivate a
     waypoint once ``needs`` robots have visited it, and mark those robots ``completed``."""
     for p in range(pose.shape[0]):
-        for k in range(pose.shape[1]):
-            reached[p, k] = False
-            completed[p, k] = False
-        for w in range(wps.shape[0]):
-            if not active[p, w]:
-                continue
-            count = 0
-            for k in range(pose.shape[1]):
-                if (alive[p, k] and not visited[p, w, k] and bot[k, BTEAM] != wps[w, WTEAM]
-                        and (pose[p, k, 0] - wps[w, WX]) ** 2 + (pose[p, k, 1] - wps[w, WY]) ** 2
-                        <= wps[w, WR] ** 2):
-                    visited[p, w, k] = True
-                    reached[p, k] = True
-                count += visited[p, w, k]
-            if count >= wps[w, WNEEDS]:
-                active[p, w] = False
-                for k in range(pose.shape[1]):
-                    if visited[p, w, k]:
-                        completed[p, k] = True
+        _waypoints_entry(p, pose, alive, bot, wps, active, visited, reached, completed)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -110,6 +166,108 @@ def _sectors(out: np.ndarray, p: int, k: int, bearing: float, dist: float,
             out[p, k, i] = dist
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def _improves(out: np.ndarray, p: int, k: int, bearing: float, dist: float,
+              centres: np.ndarray, half: float) -> bool:
+    """Whether :func:`_sectors` would lower any reading: if not, the line of sight that
+    decides whether it counts need not be traced."""
+    for i in range(centres.shape[0]):
+        off = (bearing - centres[i] + math.pi) % (2.0 * math.pi) - math.pi
+        if abs(off) <= half and dist < out[p, k, i]:
+            return True
+    return False
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _nearest_first(dist: np.ndarray, order: np.ndarray, n: int) -> None:
+    """``order[:n]``: indices of ``dist[:n]`` from the nearest (insertion sort; n is small)."""
+    for i in range(n):
+        order[i] = i
+    for i in range(1, n):
+        cur = order[i]
+        j = i - 1
+        while j >= 0 and dist[order[j]] > dist[cur]:
+            order[j + 1] = order[j]
+            j -= 1
+        order[j + 1] = cur
+
+
+UNKNOWN, HIDDEN, VISIBLE = 0, 1, 2  # states of a pair's line of sight within one step
+
+
+@njit(cache=True, error_model="numpy")
+def _sense_entry(p: int, pose: np.ndarray, vel: np.ndarray, alive: np.ndarray, bot: np.ndarray,
+                 wps: np.ndarray, active: np.ndarray, beams: np.ndarray, laser_range: float,
+                 centres: np.ndarray, half: float, sector_range: float, radius: float,
+                 solid: np.ndarray, clear: np.ndarray, res: float, ox: float, oy: float,
+                 speed: np.ndarray, laser: np.ndarray, team_r: np.ndarray, opp_r: np.ndarray,
+                 team_w: np.ndarray, opp_w: np.ndarray, sight: np.ndarray, dist: np.ndarray,
+                 order: np.ndarray) -> None:
+    """Entry ``p``'s readings (``sight``, ``dist``, ``order``: scratch).
+
+    Things are taken nearest first and a line of sight is traced only for a thing that would
+    lower a reading, so a sector's nearest visible thing is found with few rays; the readings
+    are those of tracing every line. A pair's line of sight is traced once (from the robot of
+    the lower index, so it does not depend on who asked first) and shared by both robots.
+    """
+    n_robots = pose.shape[1]
+    for k in range(n_robots):
+        for j in range(n_robots):
+            sight[k, j] = UNKNOWN
+    for k in range(n_robots):
+        x, y, h = pose[p, k, 0], pose[p, k, 1], pose[p, k, 2]
+        speed[p, k, 0] = vel[p, k, SPEED]
+        for b in range(beams.shape[0]):
+            c, s = math.cos(h + beams[b]), math.sin(h + beams[b])
+            best = cast(solid, clear, res, ox, oy, x, y, c, s, laser_range)
+            for j in range(n_robots):
+                if j != k:
+                    best = min(best, ray_disc(x, y, c, s, pose[p, j, 0], pose[p, j, 1], radius))
+            laser[p, k, b] = best
+        for i in range(centres.shape[0]):
+            team_r[p, k, i] = opp_r[p, k, i] = sector_range
+            team_w[p, k, i] = opp_w[p, k, i] = sector_range
+        for j in range(n_robots):
+            dx, dy = pose[p, j, 0] - x, pose[p, j, 1] - y
+            dist[j] = math.sqrt(dx * dx + dy * dy) if j != k and alive[p, j] else math.inf
+        _nearest_first(dist, order, n_robots)
+        for i in range(n_robots):
+            j = order[i]
+            if dist[j] > sector_range:
+                break
+            out = team_r if bot[j, BTEAM] == bot[k, BTEAM] else opp_r
+            bearing = math.atan2(pose[p, j, 1] - y, pose[p, j, 0] - x) - h
+            if not _improves(out, p, k, bearing, dist[j], centres, half):
+                continue
+            if sight[k, j] == UNKNOWN:
+                a, z = min(k, j), max(k, j)
+                ex, ey = pose[p, z, 0] - pose[p, a, 0], pose[p, z, 1] - pose[p, a, 1]
+                d = math.sqrt(ex * ex + ey * ey)
+                seen = cast(solid, clear, res, ox, oy, pose[p, a, 0], pose[p, a, 1], ex / d,
+                            ey / d, d) >= d
+                sight[k, j] = sight[j, k] = VISIBLE if seen else HIDDEN
+            if sight[k, j] == VISIBLE:
+                _sectors(out, p, k, bearing, dist[j], centres, half)
+        n_wp = wps.shape[0]
+        for w in range(n_wp):
+            dx, dy = wps[w, WX] - x, wps[w, WY] - y
+            dist[n_robots + w] = math.sqrt(dx * dx + dy * dy) if active[p, w] else math.inf
+        _nearest_first(dist[n_robots:], order[n_robots:], n_wp)
+        for i in range(n_wp):
+            w = order[n_robots + i]
+            d = dist[n_robots + w]
+            if d > sector_range:
+                break
+            dx, dy = wps[w, WX] - x, wps[w, WY] - y
+            out = team_w if wps[w, WTEAM] == bot[k, BTEAM] else opp_w
+            bearing = math.atan2(dy, dx) - h
+            if not _improves(out, p, k, bearing, d, centres, half):
+                continue
+            if d > 0.0 and cast(solid, clear, res, ox, oy, x, y, dx / d, dy / d, d) < d:
+                continue
+            _sectors(out, p, k, bearing, d, centres, half)
+
+
 @njit(cache=True, error_model="numpy")
 def fleet_sense(pose: np.ndarray, vel: np.ndarray, alive: np.ndarray, bot: np.ndarray,
                 wps: np.ndarray, active: np.ndarray, beams: np.ndarray, laser_range: float,
@@ -117,52 +275,52 @@ def fleet_sense(pose: np.ndarray, vel: np.ndarray, alive: np.ndarray, bot: np.nd
                 solid: np.ndarray, clear: np.ndarray, res: float, ox: float, oy: float,
                 speed: np.ndarray, laser: np.ndarray, team_r: np.ndarray, opp_r: np.ndarray,
                 team_w: np.ndarray, opp_w: np.ndarray) -> None:
-    """Every robot's readings; a sector with nothing in it reads ``sector_range``.
-
-    Line of sight between two robots is symmetric: each pair is traversed once per step (and
-    not at all between two wrecks, which sense nobody that counts).
-    """
-    n_robots = pose.shape[1]
-    seen = np.empty((n_robots, n_robots), np.float64)  # distance if in sight, else -1
+    """Every robot's readings; a sector with nothing in it reads ``sector_range``; a wreck
+    is seen by the lasers but not by the robot sensors."""
+    n = pose.shape[1]
+    sight = np.empty((n, n), np.int8)
+    dist = np.empty(n + wps.shape[0])
+    order = np.empty(n + wps.shape[0], np.int64)
     for p in range(pose.shape[0]):
-        for k in range(n_robots):
-            seen[k, k] = -1.0
-            for j in range(k + 1, n_robots):
-                dx, dy = pose[p, j, 0] - pose[p, k, 0], pose[p, j, 1] - pose[p, k, 1]
-                dist = math.sqrt(dx * dx + dy * dy)
-                if not (alive[p, j] or alive[p, k]) or dist > sector_range:
-                    seen[k, j] = seen[j, k] = -1.0
-                    continue
-                sight = cast(solid, clear, res, ox, oy, pose[p, k, 0], pose[p, k, 1], dx / dist,
-                             dy / dist, dist) >= dist
-                seen[k, j] = seen[j, k] = dist if sight else -1.0
-        for k in range(n_robots):
-            x, y, h = pose[p, k, 0], pose[p, k, 1], pose[p, k, 2]
-            speed[p, k, 0] = vel[p, k, SPEED]
-            for b in range(beams.shape[0]):
-                c, s = math.cos(h + beams[b]), math.sin(h + beams[b])
-                best = cast(solid, clear, res, ox, oy, x, y, c, s, laser_range)
-                for j in range(n_robots):
-                    if j != k:
-                        best = min(best, ray_disc(x, y, c, s, pose[p, j, 0], pose[p, j, 1],
-                                                  radius))
-                laser[p, k, b] = best
-            for i in range(centres.shape[0]):
-                team_r[p, k, i] = opp_r[p, k, i] = sector_range
-                team_w[p, k, i] = opp_w[p, k, i] = sector_range
-            for j in range(n_robots):
-                if seen[k, j] < 0.0 or not alive[p, j]:
-                    continue
-                dx, dy = pose[p, j, 0] - x, pose[p, j, 1] - y
-                out = team_r if bot[j, BTEAM] == bot[k, BTEAM] else opp_r
-                _sectors(out, p, k, math.atan2(dy, dx) - h, seen[k, j], centres, half)
-            for w in range(wps.shape[0]):
-                if not active[p, w]:
-                    continue
-                dx, dy = wps[w, WX] - x, wps[w, WY] - y
-                dist = math.sqrt(dx * dx + dy * dy)
-                if dist > sector_range or (dist > 0.0 and cast(
-                        solid, clear, res, ox, oy, x, y, dx / dist, dy / dist, dist) < dist):
-                    continue
-                out = team_w if wps[w, WTEAM] == bot[k, BTEAM] else opp_w
-                _sectors(out, p, k, math.atan2(dy, dx) - h, dist, centres, half)
+        _sense_entry(p, pose, vel, alive, bot, wps, active, beams, laser_range, centres, half,
+                     sector_range, radius, solid, clear, res, ox, oy, speed, laser, team_r,
+                     opp_r, team_w, opp_w, sight, dist, order)
+
+
+@njit(cache=True, error_model="numpy")
+def fleet_step(pose: np.ndarray, vel: np.ndarray, alive: np.ndarray, memory: np.ndarray,
+               steering: np.ndarray, throttle: np.ndarray, memory_out: np.ndarray,
+               memory_cap: float, bot: np.ndarray, turns: np.ndarray, speeds: np.ndarray,
+               response: float, radius: float, dt: float, substeps: int, solid: np.ndarray,
+               clear: np.ndarray, res: float, ox: float, oy: float, collision: np.ndarray,
+               wps: np.ndarray, active: np.ndarray, visited: np.ndarray, reached: np.ndarray,
+               completed: np.ndarray, beams: np.ndarray, laser_range: float,
+               centres: np.ndarray, half: float, sector_range: float, speed: np.ndarray,
+               laser: np.ndarray, team_r: np.ndarray, opp_r: np.ndarray, team_w: np.ndarray,
+               opp_w: np.ndarray) -> None:
+    """One control step of the whole batch: pick each robot's steering and throttle (the
+    strongest unit), keep a living robot's memory outputs (non-finite as 0, capped) for the
+    next reading, then move, credit waypoints and sense, entry by entry."""
+    b, n = pose.shape[0], pose.shape[1]
+    steer = np.empty((b, n), np.int64)
+    gear = np.empty((b, n), np.int64)
+    sight = np.empty((n, n), np.int8)
+    dist = np.empty(n + wps.shape[0])
+    order = np.empty(n + wps.shape[0], np.int64)
+    walls, near = np.empty(n, np.bool_), np.empty((n, n), np.bool_)
+    heading = np.empty((n, 2))
+    for p in range(b):
+        for k in range(n):
+            steer[p, k] = _pick(steering, p, k)
+            gear[p, k] = _pick(throttle, p, k)
+            if alive[p, k]:
+                for i in range(memory.shape[2]):
+                    v = memory_out[p, k, i]
+                    v = v if math.isfinite(v) else 0.0
+                    memory[p, k, i] = min(max(v, -memory_cap), memory_cap)
+        _move_entry(p, pose, vel, alive, steer, gear, bot, turns, speeds, response, radius, dt,
+                    substeps, solid, clear, res, ox, oy, collision, walls, near, heading)
+        _waypoints_entry(p, pose, alive, bot, wps, active, visited, reached, completed)
+        _sense_entry(p, pose, vel, alive, bot, wps, active, beams, laser_range, centres, half,
+                     sector_range, radius, solid, clear, res, ox, oy, speed, laser, team_r,
+                     opp_r, team_w, opp_w, sight, dist, order)

@@ -16,7 +16,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from evosub.worlds.fleet import ACTUATORS, CHANNELS, TEAMS, FleetScene
-from evosub.worlds.kinematic.fleet import BTOP, fleet_move, fleet_sense, fleet_waypoints
+from evosub.worlds.kinematic.fleet import BTOP, fleet_sense, fleet_step
 from evosub.worlds.kinematic.grid import clearance, disc_hits
 
 Seed = int | np.random.SeedSequence
@@ -65,7 +65,7 @@ class FleetWorld:
         self._collision = np.zeros(shape, dtype=bool)
         self._reached = np.zeros(shape, dtype=bool)
         self._completed = np.zeros(shape, dtype=bool)
-        self._obs: dict[str, np.ndarray] = {}
+        self._out = {name: np.zeros((batch, self.n_robots, w)) for name, w in CHANNELS.items()}
 
     # -- life cycle ---------------------------------------------------------------------
     def reset(self, seeds: Sequence[Seed], mask: np.ndarray | None = None
@@ -111,48 +111,47 @@ class FleetWorld:
         return bool((np.hypot(*(others[:, :2] - xy).T) < 2 * r).any())
 
     def step(self, commands: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
-        """One control step: the strongest steering and throttle outputs pick the commands;
-        the memory outputs, capped, are the next ``memory`` readings."""
-        picked = {}
+        """One control step, one compiled call (:func:`~evosub.worlds.kinematic.fleet.
+        fleet_step`): the strongest steering and throttle outputs pick the commands; the memory
+        outputs, capped, are the next ``memory`` readings."""
+        given = []
         for name, width in ACTUATORS.items():
             if name not in commands:
                 raise ValueError(f"missing command {name!r} (actuators: "
                                  f"{', '.join(ACTUATORS)})")
-            value = np.asarray(commands[name], dtype=float)
+            value = np.ascontiguousarray(commands[name], dtype=float)
             if value.shape != (self.batch, self.n_robots, width):
                 raise ValueError(f"{name} must be {(self.batch, self.n_robots, width)}, got "
                                  f"{value.shape}")
-            picked[name] = np.nan_to_num(value, nan=0.0, posinf=0.0, neginf=0.0)
-        steer = np.ascontiguousarray(np.argmax(picked["steering"], axis=2))
-        throttle = np.ascontiguousarray(np.argmax(picked["throttle"], axis=2))
-        cap = self._v.memory_cap
-        self._memory = np.where(self._alive[..., None], np.clip(picked["memory"], -cap, cap),
-                                self._memory)
-        fleet_move(self._pose, self._vel, self._alive, steer, throttle, self._bot, self._turns,
-                   self._speeds, self._v.response, self._v.radius, self.scene.control_dt,
-                   self._substeps, self._solid, self._clear, self._res, self._ox, self._oy,
-                   self._collision)
-        fleet_waypoints(self._pose, self._alive, self._bot, self._wps, self._active,
-                        self._visited, self._reached, self._completed)
+            given.append(value)
+        v, out = self._v, self._out
+        fleet_step(self._pose, self._vel, self._alive, self._memory, *given, v.memory_cap,
+                   self._bot, self._turns, self._speeds, v.response, v.radius,
+                   self.scene.control_dt, self._substeps, self._solid, self._clear, self._res,
+                   self._ox, self._oy, self._collision, self._wps, self._active, self._visited,
+                   self._reached, self._completed, BEAMS, v.laser_range, SECTORS,
+                   np.radians(v.sector_width) / 2, v.sector_range, out["speed"], out["laser"],
+                   out["team_robots"], out["opponent_robots"], out["team_waypoints"],
+                   out["opponent_waypoints"])
         self.steps += 1
-        return self._sense()
+        return self._readings()
 
     def _sense(self) -> dict[str, np.ndarray]:
-        b, r = self.batch, self.n_robots
-        out = {name: np.empty((b, r, w)) for name, w in CHANNELS.items()}
-        v = self._v
+        v, out = self._v, self._out
         fleet_sense(self._pose, self._vel, self._alive, self._bot, self._wps, self._active,
                     BEAMS, v.laser_range, SECTORS, np.radians(v.sector_width) / 2,
                     v.sector_range, v.radius, self._solid, self._clear, self._res, self._ox,
                     self._oy, out["speed"], out["laser"], out["team_robots"],
                     out["opponent_robots"], out["team_waypoints"], out["opponent_waypoints"])
-        out["memory"] = self._memory.copy()
-        self._obs = out
-        return {k: a.copy() for k, a in out.items()}
+        return self._readings()
+
+    def _readings(self) -> dict[str, np.ndarray]:
+        self._out["memory"][...] = self._memory
+        return {k: a.copy() for k, a in self._out.items()}
 
     # -- queries ------------------------------------------------------------------------
     def observations(self) -> dict[str, np.ndarray]:
-        return {k: a.copy() for k, a in self._obs.items()}
+        return {k: a.copy() for k, a in self._out.items()}
 
     def poses(self) -> np.ndarray:
         """``(batch, robots, 3)``: x, y (m) and heading (radians, in (-pi, pi])."""
