@@ -17,6 +17,13 @@ from typing import Any
 
 from evosub.commands.arguments import REPLAY_ENGINE
 from evosub.commands.coevo import cmd_coevolve, cmd_coresume, is_roles_run
+from evosub.commands.fleet import (
+    cmd_fleet_evolve,
+    cmd_fleet_resume,
+    fleet_plot,
+    fleet_replay,
+    is_fleet_run,
+)
 from evosub.commands.prepare import prepare_experiment
 from evosub.commands.progress import ProgressDisplay
 from evosub.commands.replay import check_epoch, replay
@@ -30,6 +37,7 @@ from evosub.run.evaluate import ChunkEvaluator
 from evosub.run.evolve import evolve, resume
 from evosub.run.folder import RunFolder
 from evosub.spec.experiment import Experiment, experiment_path
+from evosub.spec.fleet_experiment import declares_fleet
 from evosub.spec.roles import declares_roles
 from evosub.worlds.engines import ENGINES, unknown_engine
 from evosub.worlds.scene import SceneSpec
@@ -55,6 +63,8 @@ def _report(summary: Any) -> None:
 
 def cmd_evolve(args: argparse.Namespace) -> int:
     path = experiment_path(args.file)
+    if declares_fleet(path):  # eight ESP robots in one fleet world: evosub.commands.fleet
+        return cmd_fleet_evolve(args, path)
     if declares_roles(path):  # several populations: evosub.commands.coevo
         return cmd_coevolve(args, path, display(args))
     if args.seeds is not None:
@@ -105,6 +115,8 @@ def _evolve_sweep(args: argparse.Namespace) -> int:
 
 
 def cmd_resume(args: argparse.Namespace) -> int:
+    if is_fleet_run(args.dir):
+        return cmd_fleet_resume(args)
     if is_roles_run(args.dir):
         return cmd_coresume(args, display(args))
     try:
@@ -136,6 +148,11 @@ def _lost_worker(out: str | Path, exc: WorkerError) -> int:
 
 def run_replay(args: argparse.Namespace) -> int:
     """``evosub replay DIR``: the champion of a run folder, in its stage's world."""
+    if is_fleet_run(args.file):
+        out = Path(args.out) if args.out else Path(args.file) / "replay"
+        for f in fleet_replay(Path(args.file), out, args.seed, args.steps, args.gif):
+            print(f"  wrote {f}")
+        return 0
     champion = load_champion(args.file)
     experiment, setup, genes, champ = (
         champion.experiment, champion.setup, champion.genes, champion.record
@@ -189,6 +206,9 @@ def run_graph(args: argparse.Namespace) -> int:
 
 def cmd_plot(args: argparse.Namespace) -> int:
     thresholds = {f"{v:g}": v for v in args.threshold or []}
+    if len(args.dirs) == 1 and is_fleet_run(args.dirs[0]):
+        print(f"wrote {fleet_plot(Path(args.dirs[0]), args.output and Path(args.output))}")
+        return 0
     if len(args.dirs) == 1 and is_sweep(args.dirs[0]):
         path = plot_sweep(args.dirs[0], args.output, args.title, thresholds)
         for seed, rows in sweep_runs(args.dirs[0]):

@@ -18,6 +18,7 @@ from evosub.errors import SpecError
 from evosub.robots.model import RobotModel
 from evosub.run.checks import check_runnable
 from evosub.spec.experiment import ExperimentSpec, check_experiment
+from evosub.spec.fleet_experiment import load_fleet_experiment
 from evosub.spec.fleets import load_fleet
 from evosub.spec.reader import compose, load, read_text
 from evosub.spec.roles import load_roles_experiment
@@ -60,12 +61,17 @@ def _check_fleet(path: Path) -> None:
     load_fleet(path)
 
 
+def _check_fleet_experiment(path: Path) -> None:
+    load_fleet_experiment(path)
+
+
 def _check_robot(path: Path) -> None:
     load(RobotModel, path)
 
 
 # The top-level key that tells a file's kind, and the checker for that kind.
 KINDS: dict[str, tuple[str, Callable[[Path], None]]] = {
+    "fleet": ("fleet experiment", _check_fleet_experiment),
     "roles": ("co-evolution experiment", _check_roles),
     "arena": ("world", _check_scene),
     "teams": ("fleet world", _check_fleet),

@@ -1,0 +1,25 @@
+name: esp_fleet_predator_prey_slower
+description: >
+  Predator-prey with one team slightly slower (R8): the red predators' top speed is 0.4 m/s. As in the paper, the robots come from the predator-prey run (continue_from) trained on their full-speed equipment and adapt to the slower one on the fly.
+fleet: office_predator_prey_slower   # worlds/fleets/office_predator_prey_slower.yaml
+task: {name: fleet_predator_prey}   # per robot (docs/scenarios_r8.md)
+episode: {steps: 7500, seed: 0}   # a trial: the paper's 7,500 control steps
+roles:               # one role per robot, its own ESP; robots 0-3 red, 4-7 green
+  robot_1: {robot: 0, outsiders: team}
+  robot_2: {robot: 1, outsiders: team}
+  robot_3: {robot: 2, outsiders: team}
+  robot_4: {robot: 3, outsiders: team}
+  robot_5: {robot: 4, outsiders: team}
+  robot_6: {robot: 5, outsiders: team}
+  robot_7: {robot: 6, outsiders: team}
+  robot_8: {robot: 7, outsiders: team}
+esp:                 # every robot's ESP, the paper's: 7 sub-populations (6 hidden neurons + the
+  population: 51     # hidden bias) of 51; each member in 10 trials per generation (510 trials);
+  trials: 10         # elitism 1, 24 roulette pairs, 75 % single-point crossover, 1 % mutation,
+  elitism: 1         # 2 outsiders
+  crossover_prob: 0.75
+  mutation_rate: 0.01
+  outsiders: 2
+network: {hidden: 6, hidden_activation: linear}   # 26-6-10 with biases; hidden units sum
+evolution: {generations: 100, seed: 0, batch: 510}   # the paper: 100-200 generations
+continue_from: runs/esp_fleet_predator_prey   # the trained robots (a finished run folder)
