@@ -1,5 +1,6 @@
-"""Steps per second of the eight-robot office world (the ESP robots paper's set-up) on the
-kinematic engine, at batch 32 and batch 1.
+"""Steps per CPU-second of the eight-robot office world (the ESP robots paper's set-up) on the
+kinematic engine, at batch 64, 32 and 1 (CPU time, ``time.process_time``: the machine is
+shared, and wall time would count the other processes' turns).
 
     python benchmarks/fleet.py [--steps 400] [--scene worlds/fleets/office_avoid.yaml]
 
@@ -36,9 +37,9 @@ def measure(scene_path: Path, batch: int, steps: int, seed: int = 0) -> tuple[fl
         seconds = 0.0
         for _ in range(steps):
             command = avoider(obs, rng)
-            start = time.perf_counter()
+            start = time.process_time()
             obs = world.step(command)
-            seconds += time.perf_counter() - start
+            seconds += time.process_time() - start
         return steps * batch / seconds, float(world.events()["alive"].mean())
 
 
@@ -66,9 +67,9 @@ def main() -> None:
                         help="also draw entry 0 of a batch-1 run of --steps steps here")
     args = parser.parse_args()
     print(f"load average before: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
-    for batch in (32, 1):
+    for batch in (64, 32, 1):
         rate, alive = measure(args.scene, batch, args.steps if batch > 1 else 4 * args.steps)
-        print(f"batch {batch:3d}: {rate:9.0f} world steps/s = {8 * rate:9.0f} robot steps/s "
+        print(f"batch {batch:3d}: {rate:9.0f} world steps/CPU-s = {8 * rate:9.0f} robot steps/CPU-s "
               f"(one core; {alive:.0%} of robots alive at the end)")
     print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     if args.plot is not None:
