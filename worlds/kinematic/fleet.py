@@ -2,12 +2,12 @@
 
 One call per control step (:func:`fleet_step`) advances every entry of the batch
 (``FleetWorld``, ``fleet_world.py``): commands are picked, robots moved, waypoints credited and
-every robot sensed entry by entry, so an entry's arrays stay in cache and no numpy
-temporaries are made between the phases. Within an entry the robots move in ``substeps`` short hops, one robot after
-another in index order, so a crash is found before a robot could pass through a wall one cell
-thick or through another robot; a robot that would overlap a solid cell or another robot (alive
-or dead) stays where it was and dies, and a living robot it ran into dies with it (the paper:
-both robots involved lose). Dead robots keep their place as obstacles.
+every robot sensed entry by entry, so an entry's arrays stay in cache and no numpy temporaries
+are made between the phases. Within an entry the robots move in ``substeps`` short hops, one
+robot after another in index order, so a crash is found before a robot could pass through a
+wall one cell thick or through another robot; a robot that would overlap a solid cell or
+another robot (alive or dead) stays where it was and dies, and a living robot it ran into dies
+with it (the paper: both robots involved lose). Dead robots keep their place as obstacles.
 """
 
 from __future__ import annotations
@@ -192,6 +192,72 @@ def _nearest_first(dist: np.ndarray, order: np.ndarray, n: int) -> None:
         order[j + 1] = cur
 
 
+@njit(cache=True, error_model="numpy")
+def hidden_cells(solid: np.ndarray, clear: np.ndarray, res: float, ox: float, oy: float,
+                 wps: np.ndarray, reach: float) -> np.ndarray:
+    """``hidden[w, iy, ix]``: every point of cell ``(ix, iy)`` is out of waypoint ``w``'s sight,
+    so a robot there need not trace its line of sight to ``w``.
+
+    Why it is safe: for a convex solid S, the points whose segment to W meets S form a convex
+    set (two such segments, W-q1 and W-q2, meet S at s1 and s2; s1-s2 lies in S and crosses every
+    segment from W to a point between q1 and q2). A cell is marked when the segments from W to
+    its four corners are all blocked and the box spanning the four first solid cells they meet
+    is solid throughout (a convex solid meeting all four): then the whole cell is in its
+    shadow. Anything less certain is left unmarked, to be traced. Cells farther than ``reach``
+    (plus a cell's diagonal) are left unmarked too: the range test drops them.
+    """
+    ny, nx = solid.shape
+    n_wp = wps.shape[0]
+    hidden = np.zeros((n_wp, ny, nx), np.bool_)
+    hx = np.empty((ny + 1, nx + 1), np.int64)  # first solid cell met on the way to a corner
+    hy = np.empty((ny + 1, nx + 1), np.int64)  # (-1: the corner is in sight)
+    span = reach + 2.0 * res
+    for w in range(n_wp):
+        wx, wy = wps[w, WX], wps[w, WY]
+        jx0 = max(0, int(math.floor((wx - span - ox) / res)))
+        jx1 = min(nx, int(math.ceil((wx + span - ox) / res)))
+        jy0 = max(0, int(math.floor((wy - span - oy) / res)))
+        jy1 = min(ny, int(math.ceil((wy + span - oy) / res)))
+        for jy in range(jy0, jy1 + 1):
+            for jx in range(jx0, jx1 + 1):
+                dx, dy = ox + jx * res - wx, oy + jy * res - wy
+                d = math.sqrt(dx * dx + dy * dy)
+                hx[jy, jx] = hy[jy, jx] = -1
+                if d == 0.0:
+                    continue
+                c, s = dx / d, dy / d
+                t = cast(solid, clear, res, ox, oy, wx, wy, c, s, d)
+                if t >= d:
+                    continue
+                inside = t + 1e-6 * res
+                hx[jy, jx] = int(math.floor((wx + inside * c - ox) / res))
+                hy[jy, jx] = int(math.floor((wy + inside * s - oy) / res))
+        for iy in range(jy0, jy1):
+            for ix in range(jx0, jx1):
+                if solid[iy, ix]:
+                    continue
+                lo_x, hi_x, lo_y, hi_y = nx, -1, ny, -1
+                blocked = True
+                for cy in (iy, iy + 1):
+                    for cx in (ix, ix + 1):
+                        if hx[cy, cx] < 0:
+                            blocked = False
+                        lo_x, hi_x = min(lo_x, hx[cy, cx]), max(hi_x, hx[cy, cx])
+                        lo_y, hi_y = min(lo_y, hy[cy, cx]), max(hi_y, hy[cy, cx])
+                if not blocked or lo_x < 0 or lo_y < 0 or hi_x >= nx or hi_y >= ny:
+                    continue
+                full = True
+                for by in range(lo_y, hi_y + 1):
+                    for bx in range(lo_x, hi_x + 1):
+                        if not solid[by, bx]:
+                            full = False
+                            break
+                    if not full:
+                        break
+                hidden[w, iy, ix] = full
+    return hidden
+
+
 UNKNOWN, HIDDEN, VISIBLE = 0, 1, 2  # states of a pair's line of sight within one step
 
 
@@ -201,13 +267,14 @@ def _sense_entry(p: int, pose: np.ndarray, vel: np.ndarray, alive: np.ndarray, b
                  centres: np.ndarray, half: float, sector_range: float, radius: float,
                  solid: np.ndarray, clear: np.ndarray, res: float, ox: float, oy: float,
                  speed: np.ndarray, laser: np.ndarray, team_r: np.ndarray, opp_r: np.ndarray,
-                 team_w: np.ndarray, opp_w: np.ndarray, sight: np.ndarray, dist: np.ndarray,
-                 order: np.ndarray) -> None:
+                 team_w: np.ndarray, opp_w: np.ndarray, hidden: np.ndarray, sight: np.ndarray,
+                 dist: np.ndarray, order: np.ndarray) -> None:
     """Entry ``p``'s readings (``sight``, ``dist``, ``order``: scratch).
 
     Things are taken nearest first and a line of sight is traced only for a thing that would
     lower a reading, so a sector's nearest visible thing is found with few rays; the readings
-    are those of tracing every line. A pair's line of sight is traced once (from the robot of
+    are those of tracing every line; nor for a waypoint that :func:`hidden_cells` says is out
+    of sight from the robot's cell. A pair's line of sight is traced once (from the robot of
     the lower index, so it does not depend on who asked first) and shared by both robots.
     """
     n_robots = pose.shape[1]
@@ -249,6 +316,8 @@ def _sense_entry(p: int, pose: np.ndarray, vel: np.ndarray, alive: np.ndarray, b
             if sight[k, j] == VISIBLE:
                 _sectors(out, p, k, bearing, dist[j], centres, half)
         n_wp = wps.shape[0]
+        cx, cy = int(math.floor((x - ox) / res)), int(math.floor((y - oy) / res))
+        in_grid = 0 <= cx < solid.shape[1] and 0 <= cy < solid.shape[0]
         for w in range(n_wp):
             dx, dy = wps[w, WX] - x, wps[w, WY] - y
             dist[n_robots + w] = math.sqrt(dx * dx + dy * dy) if active[p, w] else math.inf
@@ -263,6 +332,8 @@ def _sense_entry(p: int, pose: np.ndarray, vel: np.ndarray, alive: np.ndarray, b
             bearing = math.atan2(dy, dx) - h
             if not _improves(out, p, k, bearing, d, centres, half):
                 continue
+            if in_grid and hidden[w, cy, cx]:
+                continue
             if d > 0.0 and cast(solid, clear, res, ox, oy, x, y, dx / d, dy / d, d) < d:
                 continue
             _sectors(out, p, k, bearing, d, centres, half)
@@ -274,7 +345,7 @@ def fleet_sense(pose: np.ndarray, vel: np.ndarray, alive: np.ndarray, bot: np.nd
                 centres: np.ndarray, half: float, sector_range: float, radius: float,
                 solid: np.ndarray, clear: np.ndarray, res: float, ox: float, oy: float,
                 speed: np.ndarray, laser: np.ndarray, team_r: np.ndarray, opp_r: np.ndarray,
-                team_w: np.ndarray, opp_w: np.ndarray) -> None:
+                team_w: np.ndarray, opp_w: np.ndarray, hidden: np.ndarray) -> None:
     """Every robot's readings; a sector with nothing in it reads ``sector_range``; a wreck
     is seen by the lasers but not by the robot sensors."""
     n = pose.shape[1]
@@ -284,7 +355,7 @@ def fleet_sense(pose: np.ndarray, vel: np.ndarray, alive: np.ndarray, bot: np.nd
     for p in range(pose.shape[0]):
         _sense_entry(p, pose, vel, alive, bot, wps, active, beams, laser_range, centres, half,
                      sector_range, radius, solid, clear, res, ox, oy, speed, laser, team_r,
-                     opp_r, team_w, opp_w, sight, dist, order)
+                     opp_r, team_w, opp_w, hidden, sight, dist, order)
 
 
 @njit(cache=True, error_model="numpy")
@@ -297,7 +368,7 @@ def fleet_step(pose: np.ndarray, vel: np.ndarray, alive: np.ndarray, memory: np.
                completed: np.ndarray, beams: np.ndarray, laser_range: float,
                centres: np.ndarray, half: float, sector_range: float, speed: np.ndarray,
                laser: np.ndarray, team_r: np.ndarray, opp_r: np.ndarray, team_w: np.ndarray,
-               opp_w: np.ndarray) -> None:
+               opp_w: np.ndarray, hidden: np.ndarray) -> None:
     """One control step of the whole batch: pick each robot's steering and throttle (the
     strongest unit), keep a living robot's memory outputs (non-finite as 0, capped) for the
     next reading, then move, credit waypoints and sense, entry by entry."""
@@ -323,4 +394,4 @@ def fleet_step(pose: np.ndarray, vel: np.ndarray, alive: np.ndarray, memory: np.
         _waypoints_entry(p, pose, alive, bot, wps, active, visited, reached, completed)
         _sense_entry(p, pose, vel, alive, bot, wps, active, beams, laser_range, centres, half,
                      sector_range, radius, solid, clear, res, ox, oy, speed, laser, team_r,
-                     opp_r, team_w, opp_w, sight, dist, order)
+                     opp_r, team_w, opp_w, hidden, sight, dist, order)

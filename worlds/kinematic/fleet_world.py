@@ -16,7 +16,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from evosub.worlds.fleet import ACTUATORS, CHANNELS, TEAMS, FleetScene
-from evosub.worlds.kinematic.fleet import BTOP, fleet_sense, fleet_step
+from evosub.worlds.kinematic.fleet import BTOP, fleet_sense, fleet_step, hidden_cells
 from evosub.worlds.kinematic.grid import clearance, disc_hits
 
 Seed = int | np.random.SeedSequence
@@ -47,6 +47,8 @@ class FleetWorld:
         self._home = np.array([(x, y, np.radians(h)) for _, (x, y, h) in robots], dtype=float)
         self._wps = np.array([(*w.position, w.radius, TEAMS.index(w.team), w.needs)
                               for w in scene.waypoints], dtype=float).reshape(-1, 5)
+        self._hidden = hidden_cells(self._solid, self._clear, self._res, self._ox, self._oy,
+                                    self._wps, v.sector_range)
         self._turns = np.radians(np.asarray(v.steering, dtype=float))
         self._speeds = np.asarray(v.speeds, dtype=float)
         hop = 0.5 * min(self._res, v.radius)  # no hop longer than half a cell or a radius
@@ -132,7 +134,7 @@ class FleetWorld:
                    self._reached, self._completed, BEAMS, v.laser_range, SECTORS,
                    np.radians(v.sector_width) / 2, v.sector_range, out["speed"], out["laser"],
                    out["team_robots"], out["opponent_robots"], out["team_waypoints"],
-                   out["opponent_waypoints"])
+                   out["opponent_waypoints"], self._hidden)
         self.steps += 1
         return self._readings()
 
@@ -142,7 +144,8 @@ class FleetWorld:
                     BEAMS, v.laser_range, SECTORS, np.radians(v.sector_width) / 2,
                     v.sector_range, v.radius, self._solid, self._clear, self._res, self._ox,
                     self._oy, out["speed"], out["laser"], out["team_robots"],
-                    out["opponent_robots"], out["team_waypoints"], out["opponent_waypoints"])
+                    out["opponent_robots"], out["team_waypoints"], out["opponent_waypoints"],
+                    self._hidden)
         return self._readings()
 
     def _readings(self) -> dict[str, np.ndarray]:
