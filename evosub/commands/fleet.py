@@ -123,5 +123,5 @@ def fleet_replay(run: Path, out: Path, seed: int | None = None, steps: int | Non
                               f"fitness {fitness}")]
     if gif:
         files.append(fleet_gif(experiment.scene, poses, alive, out / "replay.gif",
-                               every=max(1, len(poses) // 150)))
+                               every=max(1, len(poses) // 100), scale=1))
     return files
