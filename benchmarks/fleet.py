@@ -69,8 +69,8 @@ def main() -> None:
     print(f"load average before: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     for batch in (64, 32, 1):
         rate, alive = measure(args.scene, batch, args.steps if batch > 1 else 4 * args.steps)
-        print(f"batch {batch:3d}: {rate:9.0f} world steps/CPU-s = {8 * rate:9.0f} robot steps/CPU-s "
-              f"(one core; {alive:.0%} of robots alive at the end)")
+        print(f"batch {batch:3d}: {rate:9.0f} world steps/CPU-s = {8 * rate:9.0f} robot "
+              f"steps/CPU-s (one core; {alive:.0%} of robots alive at the end)")
     print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     if args.plot is not None:
         draw(args.scene, args.steps, args.plot)
