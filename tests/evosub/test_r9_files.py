@@ -46,7 +46,7 @@ def _line(name: str, needle: str) -> int:
     ("name", "old", "new", "key", "says"),
     [
         ("r9_switch", "params: {full: 2000.0,", "params: {full: -5.0,", "task",
-         "goals.full must be > 0"),
+         "goals.full: got -5.0 (expected > 0)"),
         ("r9_avoid_4", "config: {inputs: [ir], n_hidden: 5}", "config: {inputs: [ir], n_hidden: 0}",
          "architecture.modules[0].config", "n_hidden must be >= 1"),
         ("r9_qlearning", "alpha: 0.3,", "alpha: 3.0,", "architecture.modules[0].config",
