@@ -330,17 +330,7 @@ def coevolve(experiment: RolesExperiment, out: str | Path, workers: int = 1,
         check_runnable(role)  # before anything is written
     check_backend(backend, address)
     folder = RunFolder(out)
-    if folder.path.exists() and not folder.path.is_dir():
-        raise RunError(folder.path, "is a file (expected a folder for the run, or a new name)")
-    if folder.exists() and not force:
-        raise RunError(folder.path, "already holds a run: resume it with `evosub resume "
-                                    f"{folder.path}`, or choose another --out (or --force)")
-    with folder.lock():
-        if folder.exists() and not force:
-            raise RunError(folder.path, "already holds a run (started just now by another "
-                                        "process); choose another --out")
-        if force:
-            folder.clear()
+    with folder.claim(force):
         folder.write_spec(dump_roles(portable(experiment)))
         with _log_to(folder):
             return CoevolutionRun(experiment, folder, workers, progress, backend, address).run()
@@ -355,9 +345,7 @@ def resume_coevolution(out: str | Path, workers: int = 1, generations: int | Non
     folder = RunFolder(out)
     experiment = load_run_roles(folder)
     with folder.lock():
-        if folder.finished and generations is None:
-            raise RunError(folder.path, "already finished: nothing to resume (give a larger "
-                                        "--generations to continue it)")
+        folder.refuse_if_finished(generations)
         folder.load_checkpoint()  # a run without a usable checkpoint stops here, unchanged
         folder.unmark_finished()
         if generations is not None:

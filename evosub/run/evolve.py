@@ -324,20 +324,7 @@ def evolve(experiment: Experiment, out: str | Path, workers: int = 1,
     check_runnable(experiment)  # before anything is written
     check_backend(backend, address)
     folder = RunFolder(out)
-    if folder.path.exists() and not folder.path.is_dir():
-        raise RunError(folder.path, "is a file (expected a folder for the run, or a new name)")
-    if folder.exists() and not force:
-        raise RunError(folder.path, "already holds a run (expected a new or empty folder): "
-                                    f"resume it with `evosub resume {folder.path}`, or choose "
-                                    "another --out (or --force)")
-    with folder.lock():  # refuses while another process runs here, --force or not
-        if folder.exists() and not force:  # another run started since the check above
-            raise RunError(folder.path, "already holds a run (started just now by another "
-                                        "process; expected a new or empty folder): choose "
-                                        "another --out")
-        if force:
-            folder.clear()
-        folder.remove_partial_writes()  # a run killed before its spec.yaml was renamed
+    with folder.claim(force):
         folder.write_spec(dump(portable(experiment)))
         with _log_to(folder):
             return Run(experiment, folder, workers, progress, backend, address).run()
@@ -361,10 +348,7 @@ def resume(out: str | Path, workers: int = 1, generations: int | None = None,
 
 def _resume(folder: RunFolder, experiment: Experiment, workers: int, generations: int | None,
             progress: Progress | None, backend: str, address: str | None) -> RunSummary:
-    if folder.finished and generations is None:
-        raise RunError(folder.path, "already finished: nothing to resume (expected a run "
-                                    "killed or stopped before its end, or a larger "
-                                    "--generations to continue it)")
+    folder.refuse_if_finished(generations)
     started = folder.has_checkpoint()  # no checkpoint at all: killed before the first one
     ckpt_stage = int(folder.load_checkpoint().meta.get("stage", 0)) if started else 0  # bad: stop
     folder.unmark_finished()

@@ -290,13 +290,8 @@ def evolve_fleet(experiment: FleetExperiment, out: str | Path, progress: Progres
                  force: bool = False) -> RunFolder:
     """Evolve ``experiment`` into the run folder ``out`` (which must not hold a run yet)."""
     folder = RunFolder(out)
-    if folder.exists() and not force:
-        raise RunError(folder.path, "already holds a run: resume it with `evosub resume "
-                                    f"{folder.path}`, or choose another --out (or --force)")
     source = check_continue(experiment)
-    with folder.lock():
-        if force:
-            folder.clear()
+    with folder.claim(force):
         folder.write_spec(dump_fleet_experiment(portable(experiment)))
         run = FleetRun(experiment, folder, progress)
         if source is not None:
@@ -320,9 +315,7 @@ def resume_fleet(out: str | Path, generations: int | None = None,
     folder = RunFolder(out)
     experiment = load_run_fleet(folder)
     with folder.lock():
-        if folder.finished and generations is None:
-            raise RunError(folder.path, "already finished: nothing to resume (give a larger "
-                                        "--generations to continue it)")
+        folder.refuse_if_finished(generations)
         folder.load_checkpoint()
         folder.unmark_finished()
         if generations is not None:

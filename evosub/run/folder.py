@@ -158,6 +158,35 @@ class RunFolder:
         finally:
             os.close(fd)
 
+    @contextlib.contextmanager
+    def claim(self, force: bool = False) -> Iterator[None]:
+        """Hold the folder for a new run (every runner: one experiment, co-evolution, a
+        fleet): refused in one line if it is a file or already holds a run (unless
+        ``force``, which empties it), checked again once the lock is held — another run may
+        have started between the first check and the lock."""
+        if self.path.exists() and not self.path.is_dir():
+            raise RunError(self.path, "is a file (expected a folder for the run, or a new name)")
+        if self.exists() and not force:
+            raise RunError(self.path, "already holds a run (expected a new or empty folder): "
+                                      f"resume it with `evosub resume {self.path}`, or choose "
+                                      "another --out (or --force)")
+        with self.lock():  # refuses while another process runs here, --force or not
+            if self.exists() and not force:
+                raise RunError(self.path, "already holds a run (started just now by another "
+                                          "process; expected a new or empty folder): choose "
+                                          "another --out")
+            if force:
+                self.clear()
+            self.remove_partial_writes()  # a run killed before its spec.yaml was renamed
+            yield
+
+    def refuse_if_finished(self, generations: int | None) -> None:
+        """``resume``'s first check: a finished run continues only with a new budget."""
+        if self.finished and generations is None:
+            raise RunError(self.path, "already finished: nothing to resume (expected a run "
+                                      "killed or stopped before its end, or a larger "
+                                      "--generations to continue it)")
+
     def clear(self) -> None:
         """Empty the folder for ``--force`` (replays, plots and checkpoints alike): nothing of
         the old run may mix with the new one. Keeps the lock the caller holds."""
