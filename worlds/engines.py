@@ -39,6 +39,20 @@ ENGINES: Registry[Any] = Registry(
 
 DEFAULT_ENGINE = "pybullet"
 
+ENGINE_MAX_BATCH = {"pybullet": 64}
+"""The most entries one world of an engine holds; ``evolution.batch`` above it is split into
+several worlds of at most this many. A pybullet entry is a physics client of ~28 MB, so the
+batch of 2,000 meetings a kinematic co-evolution steps at once would need ~56 GB on pybullet
+(a validation re-check, a replay, or ``--set episode.engine=pybullet``); and pybullet gains
+little from wider batches (recharge, 60 steps, CPU time: 2.5k entry-steps/s at 16 entries,
+2.8k at 32, 2.7k at 64, 3.4k at 128). Results never depend on the batch, so the cap changes
+memory, never a number."""
+
+
+def world_batch(engine: str, batch: int) -> int:
+    """The entries a world of ``engine`` should hold when ``batch`` are asked for."""
+    return min(batch, ENGINE_MAX_BATCH.get(engine, batch))
+
 FLEET_ENGINES: Registry[Any] = Registry(
     "fleet engine", {"kinematic": "evosub.worlds.kinematic.fleet_world:FleetWorld"})
 """The engines that run a fleet world (:mod:`evosub.worlds.fleet`): the kinematic one only,

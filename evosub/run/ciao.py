@@ -24,6 +24,7 @@ from evosub.run.coevolve import load_run_roles
 from evosub.run.folder import RunError, RunFolder
 from evosub.run.meetings import MeetingEvaluator, meeting_setup
 from evosub.spec.roles import RolesExperiment
+from evosub.worlds.engines import world_batch
 
 CIAO_TAG = 2**32 - 6
 """Second entry of a master-tournament meeting's seed."""
@@ -103,8 +104,9 @@ def master_tournament(folder: str | Path, trials: int = 1, engine: str | None = 
     evaluator = MeetingEvaluator(setup)
     out = np.empty((len(rows), 2))
     try:
-        for start in range(0, len(rows), setup.batch):
-            stop = min(start + setup.batch, len(rows))
+        size = world_batch(setup.engine, setup.batch)
+        for start in range(0, len(rows), size):
+            stop = min(start + size, len(rows))
             out[start:stop] = evaluator.play([genes_a[start:stop], genes_b[start:stop]],
                                              seeds[start:stop])
             if tick is not None:

@@ -27,7 +27,7 @@ import numpy as np
 
 from evosub.run.setup import EvalSetup, episode_seed, install
 from evosub.worlds.behaviour import Behaviour, BehaviourMeter
-from evosub.worlds.engines import make_world
+from evosub.worlds.engines import make_world, world_batch
 from evosub.worlds.episode import Policy, SignalActuators, play
 from evosub.worlds.protocol import World
 from evosub.worlds.scene import SceneSpec
@@ -124,7 +124,7 @@ class ChunkEvaluator:
         errors: list[str] = []
         if jobs == 0:
             return out, errors
-        n_batches = -(-jobs // self.setup.batch)
+        n_batches = -(-jobs // world_batch(self.setup.engine, self.setup.batch))
         size = -(-jobs // n_batches)
         for start in range(0, jobs, size):
             stop = min(start + size, jobs)

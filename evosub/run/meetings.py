@@ -21,7 +21,7 @@ from evosub.arbitration import Controller
 from evosub.run.evaluate import ChunkResult, Tick
 from evosub.run.setup import EvalSetup, install, stage_setup
 from evosub.spec.roles import RolesExperiment
-from evosub.worlds.engines import make_world
+from evosub.worlds.engines import make_world, world_batch
 from evosub.worlds.episode import TrialPlan
 from evosub.worlds.meeting import MeetingScore, play_meeting
 from evosub.worlds.protocol import Seed, World
@@ -123,14 +123,15 @@ class MeetingEvaluator:
         return score.fitness()
 
     def evaluate(self, chunk: MeetingChunk, tick: Tick | None = None) -> ChunkResult:
-        """``(m, roles)`` fitness of a chunk, in world batches of at most ``setup.batch``
-        (equal sizes, the last padded); a batch that fails is NaN and its error returned."""
+        """``(m, roles)`` fitness of a chunk, in world batches of at most ``setup.batch`` (as
+        many as the engine holds: :func:`~evosub.worlds.engines.world_batch`; equal sizes,
+        the last padded); a batch that fails is NaN and its error returned."""
         jobs, roles = len(chunk.seeds), len(self.setup.names)
         out = np.full((jobs, roles), np.nan)
         errors: list[str] = []
         if jobs == 0:
             return ChunkResult(out)
-        n_batches = -(-jobs // self.setup.batch)
+        n_batches = -(-jobs // world_batch(self.setup.engine, self.setup.batch))
         size = -(-jobs // n_batches)
         for start in range(0, jobs, size):
             stop = min(start + size, jobs)

@@ -214,7 +214,8 @@ class EvolutionSpec:
 
     ``seed`` is the run seed: episode ``(generation, individual, trial)`` is seeded with
     ``SeedSequence([seed, generation, individual, trial])``. ``batch`` bounds the episodes one
-    world steps in lockstep (a pybullet client costs ~28 MB); it never changes a result.
+    world steps in lockstep (a pybullet client costs ~28 MB, so a pybullet world holds at most
+    ``evosub.worlds.engines.ENGINE_MAX_BATCH``); it never changes a result.
     ``mutations`` defaults to a bit flip of 0.01 per bit (plus Gaussian mutation for real genes).
 
     ``optimiser: esp`` evolves the ESP modules' networks with :class:`ESPSpec`'s settings

@@ -13,6 +13,11 @@ The variants are taken in one fixed shuffled order, so a sweep stopped part-way 
 sample of them all. Run as a script for a shard of the sweep, one JSON line per variant::
 
     python tests/evosub/fuzz_sweep.py --shard 0/2 --out sweep-0.jsonl
+
+``--evolve`` goes one step further for every experiment ``validate`` accepts: it runs ``evosub
+evolve`` on it at the smoke budget (``EVOSUB_SMOKE=1``: one generation, 20-step trials), because
+a file ``validate`` calls valid must also run — an ``evolve`` that then fails, or refuses what
+``validate`` accepted, is a check that ran too late.
 """
 
 from __future__ import annotations
@@ -24,6 +29,7 @@ import json
 import os
 import random
 import re
+import shutil
 import signal
 import sys
 import tempfile
@@ -41,6 +47,13 @@ from evosub.cli import main as cli_main  # noqa: E402
 
 TIMEOUT = 60.0
 """Seconds per variant, as test_fuzz_cli.py: a hang or a run started is a failure."""
+
+EVOLVE_TIMEOUT = 600.0
+"""Seconds for a smoke-budget ``evolve`` of an accepted variant (a stage-2 experiment first
+pretrains and evolves stage 1)."""
+
+EVOLVED_KINDS = ("experiment", "co-evolution experiment", "fleet experiment")
+"""The kinds of file ``evosub evolve`` runs; studies, scenes and robot models are only validated."""
 
 
 @dataclass(frozen=True)
@@ -71,14 +84,33 @@ def _child(argv: list[str], err_path: str) -> None:
     os._exit(code)
 
 
-def answer(argv: list[str], timeout: float = TIMEOUT) -> Answer:
-    """Run ``evosub ARGV`` in a forked child of this process and collect what it printed."""
+def _evolve_child(path: str, out: str, err_path: str) -> None:
+    """In the forked child: ``evosub evolve PATH`` at the smoke budget if PATH is an experiment,
+    else exit 0 at once (there is nothing to evolve)."""
+    from evosub.commands.validate import validate_file
+
+    os.environ["EVOSUB_SMOKE"] = "1"
+    if validate_file(path) not in EVOLVED_KINDS:
+        os._exit(SKIPPED)
+    _child(["evolve", path, "--out", out, "--workers", "1", "-q"], err_path)
+
+
+SKIPPED = 3
+"""The child's exit status for a file ``evolve`` does not run (a study, a scene, a robot)."""
+
+
+def answer(argv: list[str], timeout: float = TIMEOUT, evolve_out: str | None = None) -> Answer:
+    """Run ``evosub ARGV`` in a forked child of this process and collect what it printed; with
+    ``evolve_out``, ARGV is ``[PATH]`` and the child evolves PATH into that folder instead."""
     with tempfile.NamedTemporaryFile(suffix=".stderr", delete=False) as f:
         err_path = f.name
     start = time.monotonic()
     pid = os.fork()
     if pid == 0:
-        _child(argv, err_path)
+        if evolve_out is None:
+            _child(argv, err_path)
+        else:
+            _evolve_child(argv[0], evolve_out, err_path)
     code = None
     while code is None:
         done, status = os.waitpid(pid, os.WNOHANG)
@@ -114,6 +146,17 @@ def judge(variant: Variant, path: Path, got: Answer) -> str | None:
     return None
 
 
+def judge_evolve(got: Answer) -> str | None:
+    """``None`` if a smoke ``evolve`` of a file ``validate`` accepted ran to the end."""
+    if "Traceback" in got.stderr:
+        return "evolve traceback"
+    if got.code == 2:
+        return "validate accepts, evolve refuses"
+    if got.code not in (0, SKIPPED):
+        return f"evolve exit {got.code}"
+    return None
+
+
 def warm_up() -> None:
     """Validate every shipped file once in this process, so the modules ``validate`` needs are
     loaded before the forks: each child then runs the code as it was when the sweep started,
@@ -124,8 +167,10 @@ def warm_up() -> None:
 
 
 def sweep(shard: int, shards: int, out: Path, tmp: Path, first: int = 0,
-          may_accept: bool = False) -> dict[str, int]:
+          may_accept: bool = False, evolve: bool = False) -> dict[str, int]:
     warm_up()
+    if evolve:  # the runner's modules too, so each evolving child starts from a warm process
+        import evosub.commands.runs  # noqa: F401
     counts: dict[str, int] = {}
     variants = all_variants()
     order = random.Random(16).sample(range(len(variants)), len(variants))
@@ -138,6 +183,10 @@ def sweep(shard: int, shards: int, out: Path, tmp: Path, first: int = 0,
             got = answer(["validate", str(path)])
             broke = judge(variant, path, got)
             outcome = broke or ("ok" if got.code == 0 else "refused")
+            if evolve and outcome == "ok":
+                got = answer([str(path)], EVOLVE_TIMEOUT, evolve_out=str(tmp / f"run{i}"))
+                outcome = judge_evolve(got) or ("evolved" if got.code == 0 else "ok")
+                shutil.rmtree(tmp / f"run{i}", ignore_errors=True)
             counts[outcome] = counts.get(outcome, 0) + 1
             log.write(json.dumps({"i": i, "id": variant.id, "must_refuse": variant.must_refuse,
                                   "outcome": outcome, "code": got.code,
@@ -156,10 +205,13 @@ def main() -> int:
                         help="skip this many variants of the order (a sweep continued)")
     parser.add_argument("--may-accept", action="store_true",
                         help="only the variants the CLI may accept (must_refuse false)")
+    parser.add_argument("--evolve", action="store_true",
+                        help="also evolve every accepted experiment at the smoke budget")
     args = parser.parse_args()
     shard, shards = (int(x) for x in args.shard.split("/"))
     with tempfile.TemporaryDirectory() as tmp:
-        counts = sweep(shard, shards, args.out, Path(tmp), args.first, args.may_accept)
+        counts = sweep(shard, shards, args.out, Path(tmp), args.first, args.may_accept,
+                       args.evolve)
     print(json.dumps(counts, sort_keys=True))
     return 0
 

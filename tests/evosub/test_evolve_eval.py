@@ -155,3 +155,35 @@ def test_ctrl_c_reaching_another_thread_stops_a_busy_pool_at_once():
         signal.signal(signal.SIGINT, handler)
     assert stopped - sent[0] < 5.0
     assert not any(p.is_alive() for p in procs)
+
+
+def test_a_pybullet_world_holds_at_most_its_cap_and_the_fitness_does_not_change(
+        recharge_setup, monkeypatch):
+    """A wide ``evolution.batch`` (a kinematic co-evolution's 2,000) on pybullet is split into
+    worlds of at most ``ENGINE_MAX_BATCH`` entries (~28 MB each), with the same fitness."""
+    import evosub.run.evaluate as evaluate
+    import evosub.worlds.engines as engines
+
+    setup = replace(recharge_setup, engine="pybullet", batch=40)
+    genes = _genes(setup, 3)  # 6 episodes
+    uncapped = ChunkEvaluator(setup)
+    try:
+        whole = uncapped.evaluate(Chunk(0, np.arange(3), genes)).fitness
+    finally:
+        uncapped.close()
+    built: list[int] = []
+
+    def spy(spec, batch=1, engine="pybullet"):
+        built.append(batch)
+        return engines.make_world(spec, batch, engine)
+
+    monkeypatch.setitem(engines.ENGINE_MAX_BATCH, "pybullet", 4)
+    monkeypatch.setattr(evaluate, "make_world", spy)
+    capped = ChunkEvaluator(setup)
+    try:
+        split = capped.evaluate(Chunk(0, np.arange(3), genes)).fitness
+    finally:
+        capped.close()
+    assert built and max(built) <= 4  # 6 episodes in two worlds of 3, not one of 6
+    np.testing.assert_array_equal(split, whole)
+    assert engines.world_batch("kinematic", 2000) == 2000  # the kinematic engine is not capped
