@@ -282,5 +282,22 @@ def build_module(type_name: str, /, **config: Any) -> Module:
             raise TypeError(f"generator config must be a mapping, got {gen_config!r}")
         cls = generator_class(gen["class"])
         check_keyword_types(cls, gen_config, f"generator {gen['class']}")
-        config = {**config, "generator": cls(**gen_config)}
+        config = {**config, "generator": cls(**gen_config),
+                  **_assumed_widths(config.get("channel_widths"),
+                                    gen_config.get("channel_widths"))}
     return module_factory(type_name)(**config)
+
+
+def _assumed_widths(module: Any, generator: Any) -> dict[str, Any]:
+    """The generator's ``channel_widths`` made the module's too, so the controller's check of
+    assumed against real widths covers what the generator reads: a generator sized for a
+    camera of 0 or 7 sectors in a world whose camera has 5 is refused when the controller is
+    built, not a shape error in every evaluation."""
+    if not isinstance(generator, Mapping) or not generator:
+        return {}
+    mine = dict(module) if isinstance(module, Mapping) else {}
+    for name, width in generator.items():
+        if name in mine and mine[name] != width:
+            raise ValueError(f"the generator assumes channel {name!r} has width {width}, the "
+                             f"module {mine[name]} (expected the same width in both)")
+    return {"channel_widths": {**generator, **mine}}

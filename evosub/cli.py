@@ -23,6 +23,7 @@ from evosub.commands.arguments import Parser, add_commands
 from evosub.errors import SpecError
 from evosub.pipes import quiet_exit, stdout_closed
 from evosub.registry import allow_packages
+from evosub.run.failures import EvaluationsFailedError
 
 EXIT_BAD_INPUT = 2
 
@@ -252,6 +253,9 @@ def _main(argv: list[str] | None) -> int:
     except SpecError as exc:
         print(str(exc), file=sys.stderr)
         return EXIT_BAD_INPUT
+    except EvaluationsFailedError as exc:  # the tracebacks are logged already
+        print(f"evosub: {exc}", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130

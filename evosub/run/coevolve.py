@@ -42,6 +42,7 @@ from evosub.run.backends import Backend, check_backend, make_backend
 from evosub.run.checks import check_runnable
 from evosub.run.esp import make_esp
 from evosub.run.evolve import Progress, _log_to
+from evosub.run.failures import stop_if_all_failed
 from evosub.run.folder import RunError, RunFolder
 from evosub.run.genome_map import GenomeMap
 from evosub.run.meetings import MeetingChunk, MeetingSetup, meeting_setup
@@ -131,10 +132,12 @@ def play_chunks(backend: Backend, chunk: MeetingChunk, progress: Any = None) -> 
     chunks = [MeetingChunk(tuple(g[idx] for g in chunk.genes),
                            tuple(chunk.seeds[i] for i in idx)) for idx in parts if idx.size]
     results = backend.map(chunks, progress)  # type: ignore[arg-type]
-    for result in results:
-        for error in result.errors:
-            logger.error("a meeting failed:\n%s", error)
-    return np.concatenate([r.fitness for r in results], axis=0)
+    errors = [error for result in results for error in result.errors]
+    for error in errors:
+        logger.error("a meeting failed:\n%s", error)
+    fitness = np.concatenate([r.fitness for r in results], axis=0)
+    stop_if_all_failed(fitness, errors, "this generation's meetings")
+    return fitness
 
 
 def portable(experiment: RolesExperiment) -> RolesExperimentSpec:

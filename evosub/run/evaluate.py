@@ -25,6 +25,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from evosub.run.failures import stop_if_all_failed
 from evosub.run.setup import EvalSetup, episode_seed, install
 from evosub.worlds.behaviour import Behaviour, BehaviourMeter
 from evosub.worlds.engines import make_world, world_batch
@@ -252,10 +253,12 @@ class Evaluator:
         total = n * self.rows * worlds
         tick = None if progress is None else (lambda done: progress(done, total))
         results = self.backend.map(chunks, tick)
-        for result in results:
-            for error in result.errors:
-                logger.error("generation %d: an evaluation failed:\n%s", generation, error)
-        return np.concatenate([r.fitness for r in results], axis=0)
+        errors = [error for result in results for error in result.errors]
+        for error in errors:
+            logger.error("generation %d: an evaluation failed:\n%s", generation, error)
+        fitness = np.concatenate([r.fitness for r in results], axis=0)
+        stop_if_all_failed(fitness, errors, f"generation {generation}")
+        return fitness
 
     def close(self) -> None:
         self.backend.close()

@@ -160,3 +160,45 @@ def test_two_runs_started_at_once_into_one_folder_one_runs_and_one_refuses(tmp_p
     assert json.loads((out / "finished.json").read_text())["generations"] == 2
     assert "champion (stage recharge)" in winner[0].stdout
     assert cli("graph", str(out)).returncode == 0  # the winner's champion passes its checksum
+
+
+def test_a_generation_whose_every_evaluation_fails_stops_in_one_line(tmp_path):
+    """Every episode raising is a bug, not bad input: the tracebacks are logged, then the run
+    stops with one line and exit 1 instead of writing NaN champions (a JSON traceback, once)."""
+    package = tmp_path / "lib" / "broken"
+    package.mkdir(parents=True)
+    (package / "__init__.py").write_text(
+        "from evosub.behaviours import Module, PerceptronGenerator\n"
+        "class Broken(Module):\n"
+        "    def __init__(self, **kw):\n"
+        "        super().__init__(generator=PerceptronGenerator(), **kw)\n"
+        "    def generate(self, inputs, control):\n"
+        "        raise RuntimeError('this module always fails')\n")
+    experiment = tmp_path / "exp.yaml"
+    experiment.write_text("name: x\nworld: recharge\nepisode: {steps: 5, engine: kinematic}\n"
+                          "architecture:\n  modules: [{type: 'broken:Broken'}]\n"
+                          "evolution: {population: 4, generations: 2}\n")
+    env = {**os.environ, "PYTHONPATH": str(tmp_path / "lib")}
+    out = tmp_path / "run"
+    done = cli("evolve", str(experiment), "--out", str(out), "--allow-module", "broken",
+               "--workers", "1", "-q", env=env)
+    last = done.stderr.strip().splitlines()[-1]
+    assert done.returncode == 1, done.stderr
+    assert last.startswith("evosub: generation 0: every one of its 4 evaluations failed"), last
+    assert "RuntimeError: this module always fails" in last
+    assert "JSON" not in done.stderr and not (out / "champion.json").exists()
+
+
+@pytest.mark.parametrize("width", [0, 7])
+def test_a_generator_sized_for_another_camera_is_refused_before_any_evaluation(tmp_path, width):
+    """The predator's generator declares the camera's width in its own config; a width the
+    module or the world does not have was accepted and failed in every meeting (fuzz sweep)."""
+    root = Path(__file__).resolve().parents[2] / "experiments"
+    text = (root / "predator_prey_genetic.yaml").read_text()
+    needle = "synapses: genetic, channel_widths: {camera: 5}}"
+    assert text.count(needle) == 1
+    path = tmp_path / "predator_prey_genetic.yaml"
+    path.write_text(text.replace(needle, needle.replace("5", str(width))))
+    line = one_line(cli("validate", str(path)))
+    assert f"the generator assumes channel 'camera' has width {width}, the module 5" in line
+    assert line.startswith(f"{path}:") and "expected the same width in both" in line
