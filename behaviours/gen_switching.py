@@ -109,11 +109,11 @@ SWITCH_BITS = 94
 """6 × 11 module weights + 8 × 2 input signs + 4 × 2 stage links + 4 output links."""
 
 
-def _module(x: np.ndarray, w: np.ndarray) -> np.ndarray:
-    """``(P, M)`` outputs of ``M`` 2-2-1 modules: inputs ``(P, M, 2)``, weights ``(P, M, 6)``
-    (four input → hidden, two hidden → output), tanh units."""
-    h0 = np.tanh(x[..., 0] * w[..., 0] + x[..., 1] * w[..., 1])
-    h1 = np.tanh(x[..., 0] * w[..., 2] + x[..., 1] * w[..., 3])
+def _module(x0: np.ndarray, x1: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """``(P, M)`` outputs of ``M`` 2-2-1 modules: their two inputs ``(P, M)`` each, weights
+    ``(P, M, 6)`` (four input → hidden, two hidden → output), tanh units."""
+    h0 = np.tanh(x0 * w[..., 0] + x1 * w[..., 1])
+    h1 = np.tanh(x0 * w[..., 2] + x1 * w[..., 3])
     return np.tanh(h0 * w[..., 4] + h1 * w[..., 5])
 
 
@@ -143,27 +143,42 @@ class SwitchNetwork(Generator):
         self.sides = np.asarray(sides, dtype=int)
         if self.sides.shape != (8,) or not np.isin(self.sides, (0, 1)).all():
             raise ValueError("sides: one 0 (left) or 1 (right) per IR sensor, 8 in all")
+        self._decoded: tuple[np.ndarray, ...] | None = None
 
     def gene_spec(self) -> list[GeneBlock]:
         """94 one-bit weights decoded to −1 or +1."""
         return [GeneBlock("bits", SWITCH_BITS, -1.0, 1.0, bits=1)]
 
+    def _weights(self) -> tuple[np.ndarray, ...]:
+        """The ±1 weights by role, ``(P or 1, ...)`` each, decoded once per parameter set:
+        the switch runs every control step, and decoding 94 bits a step cost more than the
+        network itself."""
+        if self._decoded is None or self._decoded[0] is not self.params:
+            w = np.where(self.params >= 0.0, 1.0, -1.0)
+            p = w.shape[0]
+            m = w[:, :66].reshape(p, 11, 6)
+            signs = w[:, 66:82].reshape(p, 8, 2)
+            stage = w[:, 82:90].reshape(p, 2, 2, 2)  # module g8/g9, input slot, source
+            final = w[:, 90:94].reshape(p, 2, 2)  # g10's input slot, source g8/g9
+            parts = (signs[..., 0], signs[..., 1], m[:, :8], m[:, 8:10], m[:, 10],
+                     stage[:, :, 0], stage[:, :, 1], final[..., 0], final[..., 1])
+            self._decoded = (self.params, *(np.ascontiguousarray(a) for a in parts))
+        return self._decoded[1:]
+
     def choose(self, ir: np.ndarray, goal: np.ndarray) -> np.ndarray:
-        """``(P,)`` 1.0 (approach) or 0.0 (avoidance)."""
-        w = np.where(self.params >= 0.0, 1.0, -1.0)
-        p = ir.shape[0]
-        w = np.broadcast_to(w, (p, SWITCH_BITS))
-        modules = w[:, :66].reshape(p, 11, 6)
-        signs = w[:, 66:82].reshape(p, 8, 2)
-        stage = w[:, 82:90].reshape(p, 2, 2, 2)  # module g8/g9, input slot, source
-        final = w[:, 90:94].reshape(p, 2, 2)  # g10's input slot, source g8/g9
-        x1 = np.stack([ir, goal[:, self.sides]], axis=2) * signs  # (P, 8, 2)
-        o1 = _module(x1, modules[:, :8])
-        pairs = o1.reshape(p, 2, 2, 2)  # g8 reads o0-o3, g9 o4-o7: (module, slot, source)
-        x2 = (pairs * stage).sum(axis=3)
-        o2 = _module(x2, modules[:, 8:10])
-        x3 = (o2[:, None, :] * final).sum(axis=2)
-        o3 = _module(x3[:, None, :], modules[:, 10:11])[:, 0]
+        """``(P,)`` 1.0 (approach) or 0.0 (avoidance).
+
+        Two-term sums are written out (``a + b``, the order ``sum`` adds them in): the same
+        numbers as the stacked form, with a third of the array operations.
+        """
+        s_ir, s_goal, m1, m2, m3, st0, st1, f0, f1 = self._weights()
+        o1 = _module(ir * s_ir, goal[:, self.sides] * s_goal, m1)  # (P, 8)
+        pairs = o1.reshape(o1.shape[0], 2, 2, 2)  # g8 reads o0-o3, g9 o4-o7: (module, slot, source)
+        x2 = [pairs[:, :, k, 0] * st[..., 0] + pairs[:, :, k, 1] * st[..., 1]
+              for k, st in enumerate((st0, st1))]  # g8's and g9's input slot k
+        o2 = _module(x2[0], x2[1], m2)  # (P, 2)
+        x3 = o2[:, None, 0] * f0 + o2[:, None, 1] * f1  # (P, 2): g10's two inputs
+        o3 = _module(x3[:, 0], x3[:, 1], m3)
         return (o3 > 0.0).astype(float)
 
     def __call__(self, inputs: Mapping[str, np.ndarray], control: np.ndarray) -> GeneratorOutput:

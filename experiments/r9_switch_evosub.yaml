@@ -46,10 +46,21 @@ task:
   params: {full: 2000.0, deadlock_steps: 100, deadlock_distance: 0.01}
 evolution:
   batch: 1000
-  validation: {engine: pybullet, top: 1, episodes: 2, every: 10}
+  # Champion selection. The fitness is all or nothing (0 at the first touch), so one
+  # episode's 2,000 is as much the start's luck as the genome's skill: the first runs'
+  # champion, chosen by a pybullet re-check of 2 episodes every 10th generation, was a
+  # generation-0 genome while genomes scoring 2,000 in training were never re-checked.
+  # So every individual plays 3 training trials (mean: 2,000 only from three random
+  # starts), and every generation's best 3 are re-checked on the same 10 fixed episodes;
+  # the champion is the best by that re-check. The re-check runs on the kinematic engine:
+  # 30 pybullet episodes of 2,250 steps would cost minutes a generation on this machine
+  # (pybullet: about 1,000 robot-steps/s), where the kinematic pass costs about one
+  # training pass; the champion's pybullet transfer is measured afterwards, on fresh
+  # episodes (benchmarks/seed001_r9.py replay --engine pybullet; docs/results R9).
+  validation: {engine: kinematic, top: 3, episodes: 10}
   population: 50           # §4.2: "the number of individuals is increased up to 50"
   generations: 40          # §4.2: "still 40"
-  trials: 1                # one random start per individual; the re-checks pick the champion
+  trials: 3                # three random starts per individual, averaged (above)
   seed: 0
   # §4.2: elitism; Table 2: crossover 0.5-0.7; one flipped bit per child on average (194 bits).
   selection: roulette

@@ -17,6 +17,12 @@ scene (:func:`evosub.worlds.engines.make_world` wraps a scene whose ``scripted``
 
 An entry's goals and scripted state are reset with it, so an entry's episode still depends
 on its own seed alone (the World contract).
+
+The engine's poses and events are read once per control step and kept until the next
+``reset`` or ``step`` (or any call forwarded to the engine, which may change them): the
+scripted robots, the goals, the wrapper's channels and the caller's ``events()`` and
+``poses()`` all need them, and each read builds every event anew (robot contact, zones)
+— four reads a step were a third of a kinematic generation's time.
 """
 
 from __future__ import annotations
@@ -157,17 +163,33 @@ class ScriptedWorld:
         self._left = np.ones((self.batch, len(self._goals)), dtype=bool)
         self._reached = np.zeros((self.batch, self.n_robots), dtype=np.int64)
         self._obs: Readings = {}
+        self._now: tuple[np.ndarray, dict[str, np.ndarray]] | None = None
 
     @property
     def steps(self) -> int:
         return int(self.inner.steps)
 
     def __getattr__(self, name: str) -> Any:
-        return getattr(self.inner, name)
+        value = getattr(self.inner, name)
+        if not callable(value):
+            return value
+
+        def forwarded(*args: Any, **kwargs: Any) -> Any:
+            self._now = None  # the engine may change under this call: read it again
+            return value(*args, **kwargs)
+
+        return forwarded
+
+    def _state(self) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+        """Every robot's poses and the engine's events now, read once (module docstring)."""
+        if self._now is None:
+            self._now = (self.inner.poses(), self.inner.events())
+        return self._now
 
     # -- the protocol ---------------------------------------------------------------------
     def reset(self, seeds: Sequence[Seed], mask: np.ndarray | None = None) -> Readings:
         """Reset the engine's entries, their goals (all back) and the scripted robots' turns."""
+        self._now = None
         obs = self.inner.reset(seeds, mask)
         todo = np.ones(self.batch, dtype=bool) if mask is None else np.asarray(mask, bool)
         self._left = np.where(todo[:, None], True, self._left)
@@ -195,11 +217,13 @@ class ScriptedWorld:
         full = np.zeros((self.batch, len(self.scene.robots), 2))
         full[:, self._driven] = wheels
         if len(self._moving):
-            poses = self.inner.poses()[:, self._moving]
-            touching = self.inner.events()["collision"][:, self._moving]
+            now, events = self._state()
+            poses = now[:, self._moving]
+            touching = events["collision"][:, self._moving]
             full[:, self._moving], self._target, self._turning, self._grace = bounce_commands(
                 poses, touching, self._target, self._turning, self._grace, self._bounds,
                 self._clearance, self._speed, self._turn_step, self._turn)
+        self._now = None
         obs = self.inner.step({**commands, "wheels": full})
         reached = self._take_goals()
         self._obs = self._view(obs, reached)
@@ -210,11 +234,11 @@ class ScriptedWorld:
 
     def poses(self) -> np.ndarray:
         """``(batch, robots, 3)`` of the controlled robots."""
-        return self.inner.poses()[:, self._driven]
+        return self._state()[0][:, self._driven]
 
     def all_poses(self) -> np.ndarray:
         """``(batch, every robot, 3)``: the scripted robots too (trajectory figures)."""
-        return self.inner.poses()
+        return self._state()[0].copy()
 
     def goals_left(self) -> np.ndarray:
         """``(batch, goals)`` which goals are still there."""
@@ -223,7 +247,7 @@ class ScriptedWorld:
     def events(self) -> dict[str, np.ndarray]:
         """The engine's events of the controlled robots, with ``goals_reached`` (this step)
         and ``goals_left``."""
-        out = {k: np.asarray(v)[:, self._driven] for k, v in self.inner.events().items()}
+        out = {k: np.asarray(v)[:, self._driven] for k, v in self._state()[1].items()}
         out["goals_reached"] = self._reached.copy()
         out["goals_left"] = np.repeat(self._left.sum(1)[:, None], self.n_robots, axis=1)
         return out
@@ -246,11 +270,9 @@ class ScriptedWorld:
         xy = self.poses()[..., :2]
         d = np.hypot(*np.moveaxis(self._goals[None, None] - xy[:, :, None], -1, 0))
         hit = (d <= self._goal_radius) & self._left[:, None, :]  # (P, R, G)
-        first = np.zeros_like(hit)  # a goal two robots reach at once counts for the first
-        taken = np.zeros_like(self._left)
-        for k in range(self.n_robots):  # robots, not entries: usually one
-            first[:, k] = hit[:, k] & ~taken
-            taken |= first[:, k]
+        # a goal two robots reach at once counts for the first: no earlier robot reached it
+        first = hit & (np.cumsum(hit, axis=1) - hit == 0)
+        taken = first.any(axis=1)
         self._left = self._left & ~taken
         self._reached = first.sum(axis=2)
         return self._reached
@@ -260,7 +282,7 @@ class ScriptedWorld:
         out["goal"] = goal_sensors(self.poses(), self._goals, self._left, self._reach,
                                    self._ahead)
         out["goal_reached"] = (np.asarray(reached) > 0).astype(float)[..., None]
-        touching = np.asarray(self.inner.events()["collision"])[:, self._driven]
+        touching = np.asarray(self._state()[1]["collision"])[:, self._driven]
         out["touch"] = touching.astype(float)[..., None]
         return out
 

@@ -151,3 +151,39 @@ def test_a_scripted_first_robot_or_a_mover_without_walls_is_one_line(scene_file)
     with pytest.raises(SpecError, match=r"scene.yaml:8: robots\[1\]\.motion: a scripted robot "
                                         r"bounces off the arena's walls"):
         load_scene(scene_file(open_floor))
+
+
+TWO_ON_ONE_GOAL = """
+name: two_on_one
+arena: {size: [0.60, 0.40]}
+robots:
+  - model: khepera_ii
+    pose: [-0.04, 0.0, 90]
+  - model: khepera_ii
+    pose: [0.04, 0.0, 90]
+goals:
+  - {position: [0.0, 0.0], radius: 0.05}
+  - {position: [0.2, 0.1]}
+control_dt: 0.1
+physics_dt: 0.05
+"""
+
+
+def test_a_goal_two_robots_reach_at_once_counts_for_the_first_only(scene_file):
+    with _world(scene_file, "kinematic", TWO_ON_ONE_GOAL, batch=2) as world:
+        world.reset([0, 1])
+        world.step({"wheels": np.zeros((2, 2, 2))})
+        events = world.events()
+        assert events["goals_reached"].tolist() == [[1, 0], [1, 0]]
+        assert events["goals_left"].tolist() == [[1, 1], [1, 1]]
+
+
+def test_a_call_forwarded_to_the_engine_is_seen_by_the_next_events_and_poses(scene_file):
+    with _world(scene_file, "kinematic") as world:
+        world.reset([0])
+        before = world.poses()
+        world.step({"wheels": np.ones((1, 1, 2))})
+        assert world.poses()[0, 0, 1] > before[0, 0, 1]  # heading 90: it drove north
+        assert not world.events()["battery_empty"].any()  # read (and kept) before the call
+        world.set_battery(0.0)
+        assert world.events()["battery_empty"].all()
