@@ -2,12 +2,14 @@
 
     python benchmarks/seed001_r9.py curves runs/r9_avoid_10 runs/r9_switch ... --out docs/results/r9
     python benchmarks/seed001_r9.py replay runs/r9_switch/seed-0 --out docs/results/r9
+    python benchmarks/seed001_r9.py check runs/r9_switch/seed-0 --episodes 10
     python benchmarks/seed001_r9.py rl runs/r9_switch/seed-0 --out docs/results/r9
 
 ``curves``: the mean over a sweep's runs of the best and of the population's mean fitness per
 generation (the paper's figs. 5 and 7), and how many runs reach a fitness (2,000: every goal).
 ``replay``: one pybullet episode of a champion among the moving obstacles (fig. 9): the
 robot's path coloured by the module driving the wheels, the moving robots' paths, the goals.
+``check``: the champion on fresh episodes on each engine (its pybullet transfer).
 ``rl``: collisions and reward per learning epoch of 100 steps (fig. 10) — Q-learning during
 life (``experiments/r9_qlearning.yaml``) against the evolved switcher, in the same world,
 on the same seeds, over the same 8 trials of 500 steps (robot re-placed and goals back each
@@ -71,11 +73,15 @@ def curves(sweeps: list[Path], out: Path, reach: float, finished: bool = False,
         champions = [json.loads((r / "champion.json").read_text()) for r in runs
                      if (r / "champion.json").is_file()]
         reached = int((best.max(1) >= reach).sum())
+        checked = np.array([[g.get("validation", np.nan) for g in r[:n]] for r in rows])
+        rechecked = int((np.nan_to_num(checked, nan=-np.inf).max(1) >= reach).sum())
         lines.append(f"{sweep.name}: {len(runs)} run(s) of {n} generations; final mean best "
                      f"{best[:, -1].mean():.4g}, final mean population mean "
-                     f"{mean[:, -1].mean():.4g}; runs whose best reached {reach:g}: {reached}; "
-                     "champions (validation score): "
-                     + ", ".join(f"{c['fitness']:.4g}" for c in champions))
+                     f"{mean[:, -1].mean():.4g}; runs whose best reached {reach:g}: {reached} "
+                     f"in training, {rechecked} on the re-check; "
+                     "champions (re-check score @ generation found): "
+                     + ", ".join(f"{c['fitness']:.4g} @ {c.get('found_in_generation', '?')}"
+                                 for c in champions))
     out.mkdir(parents=True, exist_ok=True)
     save_figure(fig, out / f"{name}.png")
     (out / f"{name}.txt").write_text("\n".join(lines) + "\n")
@@ -128,6 +134,23 @@ def replay(run: Path, out: Path, seed: int, engine: str) -> None:
     out.mkdir(parents=True, exist_ok=True)
     save_figure(fig, out / f"replay_{run.parent.name}_{engine}.png")
     print(f"{run}: {engine} seed {seed}: fitness {task.fitness()[0]:g} ({verdict})")
+
+
+def check(run: Path, episodes: int, engines: list[str]) -> None:
+    """The champion on ``episodes`` fresh episodes (seeds 5000...) on each engine: the
+    transfer of a champion chosen on the kinematic engine."""
+    champion = load_champion(run)
+    plan = prepare_experiment(str(ROOT / "experiments" / "r9_switch.yaml")).plan()
+    seeds = [5000 + i for i in range(episodes)]
+    for engine in engines:
+        task = GoalsTask(life=plan.steps)
+        task.reset(episodes)
+        with make_world(champion.setup.world, episodes, engine) as world:
+            play(world, champion.controller(batch=episodes), seeds, plan, task=task)
+        fit = task.fitness()
+        print(f"{run}: {engine}, {episodes} fresh episodes: mean {fit.mean():.0f}, all goals "
+              f"{int((fit >= 2000).sum())}, collisions {int(task.collided.sum())}, deadlocks "
+              f"{int(task.deadlocked.sum())}, goals {task.reached.tolist()}")
 
 
 def _per_epoch(world, policy, seeds: list[int], plan) -> tuple[np.ndarray, ...]:
@@ -200,6 +223,10 @@ def main() -> None:
     r.add_argument("run", type=Path)
     r.add_argument("--seed", type=int, default=7)
     r.add_argument("--engine", default="pybullet")
+    k = sub.add_parser("check")
+    k.add_argument("run", type=Path)
+    k.add_argument("--episodes", type=int, default=10)
+    k.add_argument("--engines", nargs="+", default=["kinematic", "pybullet"])
     q = sub.add_parser("rl")
     q.add_argument("run", type=Path)
     q.add_argument("--entries", type=int, default=10)
@@ -208,6 +235,8 @@ def main() -> None:
     args = parser.parse_args()
     if args.what == "curves":
         curves(args.sweeps, args.out, args.reach, args.unfinished, args.name)
+    elif args.what == "check":
+        check(args.run, args.episodes, args.engines)
     elif args.what == "replay":
         replay(args.run, args.out, args.seed, args.engine)
     else:
