@@ -1,7 +1,11 @@
 name: esp_fleet_avoid
 description: >
-  The ESP robots paper's obstacle avoidance (R8): eight robots, each its own ESP population, learn from scratch to drive fast through the office floor without touching a wall or each other. Outsiders are each robot's own perturbed best ("during initial training of obstacle avoidance behaviors, robots were not allowed to share genetic information"). Fitness: docs/scenarios_r8.md; the share of robots alive at the end of a trial is in metrics.csv (alive).
+  The ESP robots paper's obstacle avoidance (R8): eight robots, each its own ESP population, learn from scratch to roam the office floor (new ground pays) without touching a wall or each other. Outsiders are each robot's own perturbed best ("during initial training of obstacle avoidance behaviors, robots were not allowed to share genetic information"). Fitness: docs/scenarios_r8.md; the share of robots alive at the end of a trial is in metrics.csv (alive).
 fleet: office_avoid   # worlds/fleets/office_avoid.yaml
+# The paper names no fitness for obstacle avoidance ("safely moving about their environment";
+# a collision costs points): fleet_avoid pays new ground — 1 m cells entered, as a share of
+# what driving straight at top speed covers — and -0.5 per crash. It used to pay speed, and
+# the robots learned to circle in place (docs/results/r8/README.md).
 task: {name: fleet_avoid}   # per robot (docs/scenarios_r8.md)
 episode: {steps: 7500, seed: 0}   # a trial: the paper's 7,500 control steps
 roles:               # one role per robot, its own ESP; robots 0-3 red, 4-7 green

@@ -112,7 +112,7 @@ class FleetParallelEnv(EvosubParallelEnv):
         self.task_spec = TaskSpec(name=name, params=dict(params or {}))
         self.layout = Layout.of_widths(CHANNELS, ACTUATORS)
         self._setup(make_world(self.scene, 1, "kinematic"), spaces_of(self.scene),
-                    lambda: self.task_spec.build(life=steps), steps, None)
+                    lambda: self.task_spec.build(life=steps), steps, self.scene.grid.grid.bounds)
 
     def render(self) -> None:
         """No frames: ``render_mode`` is always ``None``."""

@@ -111,14 +111,16 @@ def play(scene: FleetScene, task_name: str, task_params: dict[str, Any], steps: 
     try:
         net.set_params(params.reshape(b * r, -1))
         task = task_class(task_name)(**task_params, life=steps)
-        task.reset(b)
+        task.reset(b, scene.grid.grid.bounds)
         obs = world.reset(seeds)
         poses, active = [world.poses()], [world.waypoints()["active"]]
         living = [world.events()["alive"]]
+        task.see_poses(poses[0])
         for _ in range(steps):
             cmd = commands(net, obs)
             obs = world.step(cmd)
             task.step(obs, cmd, world.events())
+            task.see_poses(world.poses())
             if record:
                 poses.append(world.poses())
                 active.append(world.waypoints()["active"])

@@ -14,29 +14,64 @@ FLEETS = ROOT / "worlds" / "fleets"
 
 
 def _episode(task, world, drive, steps):
-    task.reset(world.batch)
+    task.reset(world.batch, world.scene.grid.grid.bounds)
     obs = world.reset(list(range(world.batch)))
+    task.see_poses(world.poses())
     for _ in range(steps):
         obs = world.step(drive)
         task.step(obs, drive, world.events())
+        task.see_poses(world.poses())
     return task.fitness()
 
 
-def test_avoidance_pays_moving_fast_and_alive(tmp_path):
-    # robot 0 circles safely at full speed, robot 1 creeps, robot 2 drives into a wall
-    scene = fleet(tmp_path, walled(80, 40), 0.25,
-                  "teams:\n  red:\n    robots: [[5, 5, 0], [12, 5, 0], [18, 8, 0]]\n")
-    task = make_task("fleet_avoid", task_params("fleet_avoid", {}), life=50)
-    drive = commands(1, 3, steer=4, throttle=2)
-    drive["throttle"][0, 1] = [1, 0, 0]
-    drive["steering"][0, 2] = [0, 0, 1, 0, 0]
+def test_avoidance_pays_new_ground_not_speed(tmp_path):
+    # robot 0 drives straight at full speed, robot 1 circles at 0.1 m/s (last session's
+    # degenerate champion), robot 2 circles at full speed, robot 3 drives into a wall
+    scene = fleet(tmp_path, walled(320, 160), 0.25,
+                  "teams:\n  red:\n    robots: [[5, 5, 0], [30, 30, 0], [60, 30, 0], "
+                  "[77, 8, 0]]\n")
+    task = make_task("fleet_avoid", task_params("fleet_avoid", {}), life=100)
+    drive = commands(1, 4, steer=2, throttle=2)
+    drive["steering"][0, 1:3] = [0, 0, 0, 0, 1]
+    drive["throttle"][0, 1] = [0, 1, 0]
     with FleetWorld(scene, 1) as world:
-        score = _episode(task, world, drive, 50)[0]
-        assert world.events()["alive"][0].tolist() == [True, True, False]
-    assert score.shape == (3,)
-    assert score[0] > 0.8  # most of the trial at 0.5 m/s
-    assert 0.0 < score[1] < 0.05  # alive but slow
-    assert score[2] < 0.0  # a few steps of motion, then the crash's 0.5
+        score = _episode(task, world, drive, 100)[0]
+        assert world.events()["alive"][0].tolist() == [True, True, True, False]
+    assert score.shape == (4,)
+    assert score[0] > 0.8  # about one new 1 m cell per 2 steps, all trial
+    assert score[1] < 0.1  # alive all trial, yet it went nowhere
+    assert score[1] < score[2] < 0.3 < score[0]  # a wide circle is still the same ground
+    assert score[3] < 0.0  # a few metres of ground, then the crash's 0.5
+
+
+TASKS = ["fleet_avoid", "fleet_waypoints", "fleet_team_waypoints", "fleet_predator_prey",
+         "fleet_mutualism", "fleet_parasitism"]
+
+
+@pytest.mark.parametrize("name", TASKS)
+def test_a_robot_circling_in_place_scores_below_one_that_travels(tmp_path, name):
+    # per team, robot 0 of the pair travels straight at full speed, robot 1 circles at
+    # 0.1 m/s; no waypoint is in reach and no opponent comes within 2 m
+    body = """teams:
+  red:
+    robots: [[5, 5, 0], [60, 30, 0]]
+  green:
+    robots: [[5, 20, 0], [60, 10, 0]]
+waypoints:
+  - {team: red, position: [75, 35], radius: 1.0}
+  - {team: green, position: [75, 35], radius: 1.0}
+"""
+    scene = fleet(tmp_path, walled(320, 160), 0.25, body)
+    task = make_task(name, task_params(name, {}), life=60)
+    drive = commands(1, 4, steer=2, throttle=2)
+    drive["steering"][0, [1, 3]] = [0, 0, 0, 0, 1]
+    drive["throttle"][0, [1, 3]] = [0, 1, 0]
+    with FleetWorld(scene, 1) as world:
+        score = _episode(task, world, drive, 60)[0]
+        assert world.events()["alive"].all()
+    # circling in place (4 cells) earns a small fraction of what travelling does (about 30)
+    assert score[0] > 4 * score[1] and score[0] > score[1] + 0.1  # red
+    assert score[2] > 4 * score[3] and score[2] > score[3] + 0.1  # green
 
 
 def test_team_waypoints_pay_arriving_together_more_than_alone(tmp_path):
@@ -70,10 +105,10 @@ def test_interactions_pay_each_side_as_the_scenario_says():
     scores = {}
     for name in ("fleet_predator_prey", "fleet_mutualism", "fleet_parasitism"):
         task = make_task(name, task_params(name, {}), life=1)
-        task.reset(2)
+        task.reset(2, (0.0, 0.0, 20.0, 20.0))  # no poses shown: no ground covered
         task.step(obs, {}, events)
         scores[name] = task.fitness()
-    np.testing.assert_allclose(scores["fleet_predator_prey"], [[1, 0], [0, 1]])  # hunt/evade
+    np.testing.assert_allclose(scores["fleet_predator_prey"], [[1, -1], [0, 0]])  # hunt/evade
     np.testing.assert_allclose(scores["fleet_mutualism"], [[1, 1], [0, 0]])  # both gain
     np.testing.assert_allclose(scores["fleet_parasitism"], [[-0.5, 1], [0, 0]])  # host pays
 

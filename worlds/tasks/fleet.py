@@ -5,8 +5,16 @@ predator-prey, mutualism, parasitism — but gives no fitness functions. Each he
 few per-robot terms, weighted per team, so that the behaviour the paper reports is what pays
 and nothing else does:
 
-- ``speed``: per step alive, the robot's speed over the vehicle's top speed (moving, not
-  idling; a dead robot earns nothing more, so surviving pays);
+- ``explore``: new ground — cells of side ``cell`` (1 m) the robot's centre has entered,
+  times ``cell``, over ``top_speed`` × ``life``: with the fleet worlds' 1 s control step, about
+  1 for a robot that drives straight at top speed all trial. This is the term that pays
+  travelling. The paper says its robots learn "safely moving about their environment" and
+  names no measure; new cells (not distance driven, not distance from the start) is chosen
+  because a robot circling in place drives far and earns almost nothing, and one that shuttles
+  back and forth along a corridor earns its length once, so only roaming keeps paying;
+- ``speed``: per step alive, the robot's speed over the vehicle's top speed. No scenario
+  weights it any more: it paid circling in place (docs/results/r8/README.md), which drives
+  fast and goes nowhere;
 - ``visit``: per first visit the world credits the robot with (``reached``);
 - ``complete``: per waypoint satisfied that the robot had visited (``completed``: shared by
   all its visitors, so helping a teammate finish a complex goal pays);
@@ -17,7 +25,9 @@ and nothing else does:
 Per-step terms are divided by ``life`` (the trial's steps), so they are shares of the trial in
 [0, 1]; counts are not. Weights are pairs per team: ``_red`` and ``_green``. The task sees
 every robot (``multi_robot``) and scores every robot (``per_robot``: ``fitness()`` is
-``(P, robots)``), from the world's events and readings alone, with numpy only.
+``(P, robots)``), from the world's events, readings and poses (``needs_poses``), with numpy
+only; the cells are :class:`~evosub.worlds.tasks.coverage.CoverageGrid`'s over the map's box
+(``bounds``), one row per robot.
 """
 
 from __future__ import annotations
@@ -28,9 +38,10 @@ from typing import ClassVar
 
 import numpy as np
 
-from evosub.worlds.tasks.base import Task, TaskError
+from evosub.worlds.tasks.base import Bounds, Task, TaskError
+from evosub.worlds.tasks.coverage import CoverageGrid
 
-TERMS = ("speed", "visit", "complete", "near", "apart")
+TERMS = ("speed", "explore", "visit", "complete", "near", "apart")
 
 
 @dataclass
@@ -39,8 +50,11 @@ class FleetTask(Task):
 
     per_robot: ClassVar[bool] = True
     multi_robot: ClassVar[bool] = True
+    needs_poses: ClassVar[bool] = True
     speed_red: float = 0.0
     speed_green: float = 0.0
+    explore_red: float = 0.0
+    explore_green: float = 0.0
     visit_red: float = 0.0
     visit_green: float = 0.0
     complete_red: float = 0.0
@@ -52,30 +66,59 @@ class FleetTask(Task):
     crash: float = 0.0
     distance: float = 2.0
     top_speed: float = 0.5
+    cell: float = 1.0
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        if not self.distance > 0 or not self.top_speed > 0:
-            raise TaskError(f"fleet distance and top_speed: got {self.distance} and "
-                            f"{self.top_speed} (expected both > 0)")
+        if not self.distance > 0 or not self.top_speed > 0 or not self.cell > 0:
+            raise TaskError(f"fleet distance, top_speed and cell: got {self.distance}, "
+                            f"{self.top_speed} and {self.cell} (expected all > 0)")
         self._score = np.zeros((0, 0))
         self._alive = np.zeros((0, 0), dtype=bool)
+        self._team = np.zeros((0, 0), dtype=np.int64)
+        self._bounds: Bounds | None = None
+        self._grid: CoverageGrid | None = None
 
     def weights(self, team: np.ndarray) -> dict[str, np.ndarray]:
         """Each term's weight for robots of ``team`` (0 red, 1 green), same shape."""
         return {t: np.where(team == 0, getattr(self, f"{t}_red"), getattr(self, f"{t}_green"))
                 for t in TERMS}
 
-    def reset(self, batch: int, bounds: object = None) -> None:
+    def reset(self, batch: int, bounds: Bounds | None = None) -> None:
+        """``bounds``: the map's box, needed when a team weights ``explore``."""
+        if bounds is None and (self.explore_red or self.explore_green):
+            raise TaskError("a fleet task that weights explore needs the map's bounds (its "
+                            "cells cover the map's box)")
         self._score = np.zeros((batch, 0))
         self._alive = np.ones((batch, 0), dtype=bool)
+        self._bounds, self._grid = bounds, None
+
+    def see_poses(self, poses: np.ndarray) -> None:
+        """Every robot's pose ``(P, robots, 3)`` at the start and after every step: the cells
+        its centre enters (a dead robot stands still, so it enters no more)."""
+        poses = np.asarray(poses, dtype=float)
+        p, r = poses.shape[:2]
+        if self._bounds is None:
+            return
+        if self._grid is None or self._grid.visited.shape[0] != p * r:
+            self._grid = CoverageGrid(self._bounds, self.cell, p * r)
+        self._grid.visit(poses[..., :2].reshape(p * r, 2))
+
+    def explored(self) -> np.ndarray:
+        """``(P, robots)`` the explore term before its weight: new ground over the most a
+        robot driving at ``top_speed`` for ``life`` steps of 1 s could cover."""
+        if self._grid is None:
+            return np.zeros(self._score.shape)
+        cells = self._grid.counts().reshape(self._score.shape)
+        return cells * self.cell / (self.top_speed * self.life)
 
     def step(self, obs: Mapping[str, np.ndarray], commands: Mapping[str, np.ndarray],
              events: Mapping[str, np.ndarray], objects: np.ndarray | None = None) -> None:
         alive = np.asarray(events["alive"], dtype=bool)
         if self._score.shape != alive.shape:
             self._score = np.zeros(alive.shape)
-        w = self.weights(np.asarray(events["team"]))
+        self._team = np.asarray(events["team"])
+        w = self.weights(self._team)
         per_step = w["speed"] * obs["speed"][..., 0] / self.top_speed
         near = obs["opponent_robots"].min(axis=-1) <= self.distance
         per_step = per_step + np.where(near, w["near"], w["apart"])
@@ -92,25 +135,30 @@ class FleetTask(Task):
 
     def fitness(self) -> np.ndarray:
         """``(P, robots)``."""
-        return self._score.copy()
+        if self._grid is None or not self._score.size:
+            return self._score.copy()
+        explore = self.weights(np.broadcast_to(self._team, self._score.shape))["explore"]
+        return self._score + explore * self.explored()
 
 
 @dataclass
 class AvoidTask(FleetTask):
-    """Obstacle avoidance: keep moving fast, never hit anything."""
+    """Obstacle avoidance ("safely moving about their environment"): new ground covered, and
+    never hitting anything — a crash ends the income and costs half of the most a trial pays."""
 
-    speed_red: float = 1.0
-    speed_green: float = 1.0
+    explore_red: float = 1.0
+    explore_green: float = 1.0
     crash: float = 0.5
 
 
 @dataclass
 class WaypointTask(FleetTask):
     """Individual waypoint seeking: every first visit to a goal of one's team pays one, on top
-    of a small share for safe motion (so trained avoiders keep avoiding while they learn)."""
+    of a quarter for new ground (finding goals one cannot see needs roaming; trained avoiders
+    keep their income while they learn to seek)."""
 
-    speed_red: float = 0.1
-    speed_green: float = 0.1
+    explore_red: float = 0.25
+    explore_green: float = 0.25
     visit_red: float = 1.0
     visit_green: float = 1.0
     crash: float = 0.5
@@ -120,10 +168,10 @@ class WaypointTask(FleetTask):
 class TeamWaypointTask(FleetTask):
     """Team waypoint seeking: goals need several robots; a visit pays a little, the goal's
     completion pays every robot that visited it — going alone to a two-robot goal is worth a
-    quarter of arriving together."""
+    quarter of arriving together. New ground pays a quarter, as in waypoint seeking."""
 
-    speed_red: float = 0.1
-    speed_green: float = 0.1
+    explore_red: float = 0.25
+    explore_green: float = 0.25
     visit_red: float = 0.25
     visit_green: float = 0.25
     complete_red: float = 1.0
@@ -134,10 +182,15 @@ class TeamWaypointTask(FleetTask):
 @dataclass
 class PredatorPreyTask(FleetTask):
     """Red hunts green: a predator earns the share of the trial it has a prey within
-    ``distance``; a prey earns the share it is alive with no predator that close."""
+    ``distance``, and a quarter for new ground (a predator that waits in place for prey that
+    start at the other end of the floor finds none). A prey forages — new ground pays it in
+    full — and loses the share of the trial a predator is that close: it must keep moving and
+    keep away. (Paying a prey for being alive and apart, as before, paid hiding in place.)"""
 
+    explore_red: float = 0.25
+    explore_green: float = 1.0
     near_red: float = 1.0
-    apart_green: float = 1.0
+    near_green: float = -1.0
     crash: float = 0.5
 
 
@@ -145,8 +198,10 @@ class PredatorPreyTask(FleetTask):
 class MutualismTask(FleetTask):
     """Both teams gain from company of the other colour: each robot earns the share of the trial
     it has a robot of the other team within ``distance`` (and none gains at the other's
-    cost)."""
+    cost), and a quarter for new ground, so that partners who start apart are found."""
 
+    explore_red: float = 0.25
+    explore_green: float = 0.25
     near_red: float = 1.0
     near_green: float = 1.0
     crash: float = 0.5
@@ -154,10 +209,12 @@ class MutualismTask(FleetTask):
 
 @dataclass
 class ParasitismTask(FleetTask):
-    """Green parasites, red hosts: hosts seek their waypoints and pay for every step a parasite
-    is near; parasites earn exactly those steps."""
+    """Green parasites, red hosts: hosts seek their waypoints (and new ground, as in waypoint
+    seeking) and pay for every step a parasite is near; parasites earn exactly those steps, and
+    a quarter for new ground, so that hosts are found."""
 
-    speed_red: float = 0.1
+    explore_red: float = 0.25
+    explore_green: float = 0.25
     visit_red: float = 1.0
     near_red: float = -0.5
     near_green: float = 1.0
