@@ -47,7 +47,8 @@ def test_agents_act_their_own_robots_are_paid_the_task_s_rewards_and_the_dead_le
     world = make_world(env.scene, 1, "kinematic")
     direct = world.reset(episode_streams([seed])[0])
     task = TaskSpec(name="fleet_predator_prey").build(life=LIFE)
-    task.reset(1)
+    task.reset(1, env.scene.grid.grid.bounds)
+    task.see_poses(world.poses())  # the new-ground term reads the poses
     rng = np.random.default_rng(0)
     space = env.observation_space("robot_0")
     died, truncated, before = {}, set(), np.zeros(8)
@@ -69,6 +70,7 @@ def test_agents_act_their_own_robots_are_paid_the_task_s_rewards_and_the_dead_le
         direct = world.step(commands)
         events = world.events()
         task.step(direct, commands, events)
+        task.see_poses(world.poses())
         after = task.fitness()[0]
         assert set(rewards) == set(terminations) == set(live)
         for agent in live:
