@@ -65,7 +65,8 @@ def test_straight_avoid_rewards_full_speed_straight_and_costs_tenfold_per_collis
     ("goals", {"deadlock_distance": -1.0}, "(expected a distance >= 0)"),
     ("straight_avoid", {"penalty": -1.0}, "straight_avoid.penalty: got -1.0 (expected >= 0)"),
     ("pursuit", {"predator": -1}, "pursuit.predator: got -1 (expected a robot index >= 0)"),
-    ("fleet_avoid", {"distance": 0.0}, "(expected both > 0)"),
+    ("fleet_avoid", {"distance": 0.0}, "(expected all > 0)"),
+    ("fleet_avoid", {"cell": 0.0}, "(expected all > 0)"),
 ])
 def test_an_out_of_range_task_parameter_says_what_was_expected(task, params, expected):
     """The fuzz sweep found three of these refused without saying what was expected."""
