@@ -42,6 +42,13 @@ from evosub.worlds.tasks.base import Bounds, Task, TaskError
 from evosub.worlds.tasks.coverage import CoverageGrid
 
 TERMS = ("speed", "explore", "visit", "complete", "near", "apart")
+CRASH = 0.1
+"""Every scenario's cost of a death by collision, on top of the income the death ends (the
+paper: "both involved robots would lose points"). At 0.5 — half of what a trial can pay — the
+first generations' robots, which cannot yet drive far without touching a wall, found circling in
+place safer than roaming (21 generations of obstacle avoidance, the best network of every robot
+at 0.02-0.1); at 0.1, a robot that roams for 40 steps and then crashes already beats one that
+circles in place, and one that roams and survives beats both."""
 
 
 @dataclass
@@ -144,11 +151,11 @@ class FleetTask(Task):
 @dataclass
 class AvoidTask(FleetTask):
     """Obstacle avoidance ("safely moving about their environment"): new ground covered, and
-    never hitting anything — a crash ends the income and costs half of the most a trial pays."""
+    never hitting anything — a crash ends the income and costs :data:`CRASH` more."""
 
     explore_red: float = 1.0
     explore_green: float = 1.0
-    crash: float = 0.5
+    crash: float = CRASH
 
 
 @dataclass
@@ -161,7 +168,7 @@ class WaypointTask(FleetTask):
     explore_green: float = 0.25
     visit_red: float = 1.0
     visit_green: float = 1.0
-    crash: float = 0.5
+    crash: float = CRASH
 
 
 @dataclass
@@ -176,7 +183,7 @@ class TeamWaypointTask(FleetTask):
     visit_green: float = 0.25
     complete_red: float = 1.0
     complete_green: float = 1.0
-    crash: float = 0.5
+    crash: float = CRASH
 
 
 @dataclass
@@ -191,7 +198,7 @@ class PredatorPreyTask(FleetTask):
     explore_green: float = 1.0
     near_red: float = 1.0
     near_green: float = -1.0
-    crash: float = 0.5
+    crash: float = CRASH
 
 
 @dataclass
@@ -204,7 +211,7 @@ class MutualismTask(FleetTask):
     explore_green: float = 0.25
     near_red: float = 1.0
     near_green: float = 1.0
-    crash: float = 0.5
+    crash: float = CRASH
 
 
 @dataclass
@@ -218,4 +225,4 @@ class ParasitismTask(FleetTask):
     visit_red: float = 1.0
     near_red: float = -0.5
     near_green: float = 1.0
-    crash: float = 0.5
+    crash: float = CRASH
