@@ -47,8 +47,8 @@ CRASH = 0.1
 paper: "both involved robots would lose points"). At 0.5 — half of what a trial can pay — the
 first generations' robots, which cannot yet drive far without touching a wall, found circling in
 place safer than roaming (21 generations of obstacle avoidance, the best network of every robot
-at 0.02-0.1); at 0.1, a robot that roams for 40 steps and then crashes already beats one that
-circles in place, and one that roams and survives beats both."""
+at 0.02-0.1); at 0.1, in a 400-step trial, a robot that roams for about 50 steps and then
+crashes already beats one that circles in place, and one that roams and survives beats both."""
 
 
 @dataclass
