@@ -2,6 +2,7 @@ name: esp_fleet_parasitism
 description: >
   Parasitism (R8): red hosts seek their goals and lose while a green parasite is near; the parasites earn exactly that time.
 fleet: office_parasitism   # worlds/fleets/office_parasitism.yaml
+# red hosts: goals + 0.25 x new ground - 0.5 x share near a parasite; green: that share + 0.25 x new ground (docs/scenarios_r8.md)
 task: {name: fleet_parasitism}   # per robot (docs/scenarios_r8.md)
 episode: {steps: 7500, seed: 0}   # a trial: the paper's 7,500 control steps
 roles:               # one role per robot, its own ESP; robots 0-3 red, 4-7 green

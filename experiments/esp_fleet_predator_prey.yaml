@@ -2,6 +2,7 @@ name: esp_fleet_predator_prey
 description: >
   Predator-prey (R8): red predators earn the time a green prey is within 2 m in sight, green prey the time they are alive with no predator that close.
 fleet: office_predator_prey   # worlds/fleets/office_predator_prey.yaml
+# red: share near a prey + 0.25 x new ground; green: new ground - share near a predator (docs/scenarios_r8.md)
 task: {name: fleet_predator_prey}   # per robot (docs/scenarios_r8.md)
 episode: {steps: 7500, seed: 0}   # a trial: the paper's 7,500 control steps
 roles:               # one role per robot, its own ESP; robots 0-3 red, 4-7 green

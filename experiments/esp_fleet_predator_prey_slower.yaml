@@ -2,6 +2,7 @@ name: esp_fleet_predator_prey_slower
 description: >
   Predator-prey with one team slightly slower (R8): the red predators' top speed is 0.4 m/s. As in the paper, the robots come from the predator-prey run (continue_from) trained on their full-speed equipment and adapt to the slower one on the fly.
 fleet: office_predator_prey_slower   # worlds/fleets/office_predator_prey_slower.yaml
+# red: share near a prey + 0.25 x new ground; green: new ground - share near a predator (docs/scenarios_r8.md)
 task: {name: fleet_predator_prey}   # per robot (docs/scenarios_r8.md)
 episode: {steps: 7500, seed: 0}   # a trial: the paper's 7,500 control steps
 roles:               # one role per robot, its own ESP; robots 0-3 red, 4-7 green
