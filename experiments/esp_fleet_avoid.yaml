@@ -4,7 +4,7 @@ description: >
 fleet: office_avoid   # worlds/fleets/office_avoid.yaml
 # The paper names no fitness for obstacle avoidance ("safely moving about their environment";
 # a collision costs points): fleet_avoid pays new ground — 1 m cells entered, as a share of
-# what driving straight at top speed covers — and -0.1 per crash. It used to pay speed, and
+# what driving straight at top speed covers — and -0.02 per crash. It used to pay speed, and
 # the robots learned to circle in place (docs/results/r8/README.md).
 task: {name: fleet_avoid}   # per robot (docs/scenarios_r8.md)
 episode: {steps: 7500, seed: 0}   # a trial: the paper's 7,500 control steps

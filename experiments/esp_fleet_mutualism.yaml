@@ -2,7 +2,7 @@ name: esp_fleet_mutualism
 description: >
   Mutualism (R8): both colours earn the time a robot of the other colour is within 2 m in sight.
 fleet: office_mutualism   # worlds/fleets/office_mutualism.yaml
-# both: share near the other colour + 0.25 x new ground, -0.1 per crash (docs/scenarios_r8.md)
+# both: share near the other colour + 0.25 x new ground, -0.02 per crash (docs/scenarios_r8.md)
 task: {name: fleet_mutualism}   # per robot (docs/scenarios_r8.md)
 episode: {steps: 7500, seed: 0}   # a trial: the paper's 7,500 control steps
 roles:               # one role per robot, its own ESP; robots 0-3 red, 4-7 green

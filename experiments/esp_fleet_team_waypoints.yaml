@@ -2,7 +2,7 @@ name: esp_fleet_team_waypoints
 description: >
   Team waypoint seeking (R8): goals that need two or three robots of a team pay each visitor fully only when satisfied.
 fleet: office_team_waypoints   # worlds/fleets/office_team_waypoints.yaml
-# 0.25 per visit, 1 per goal completed, 0.25 x new ground, -0.1 per crash (docs/scenarios_r8.md)
+# 0.25 per visit, 1 per goal completed, 0.25 x new ground, -0.02 per crash (docs/scenarios_r8.md)
 task: {name: fleet_team_waypoints}   # per robot (docs/scenarios_r8.md)
 episode: {steps: 7500, seed: 0}   # a trial: the paper's 7,500 control steps
 roles:               # one role per robot, its own ESP; robots 0-3 red, 4-7 green

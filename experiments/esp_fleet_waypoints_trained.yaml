@@ -2,7 +2,7 @@ name: esp_fleet_waypoints_trained
 description: >
   Trained robots learn additional skills (R8): the eight obstacle avoiders of the esp_fleet_avoid run (continue_from: its folder, relative to where evosub runs; its newest checkpoint's populations) go on to individual waypoint seeking.
 fleet: office_waypoints   # worlds/fleets/office_waypoints.yaml
-# 1 per goal reached first, 0.25 x new ground (1 m cells), -0.1 per crash (docs/scenarios_r8.md)
+# 1 per goal reached first, 0.25 x new ground (1 m cells), -0.02 per crash (docs/scenarios_r8.md)
 task: {name: fleet_waypoints}   # per robot (docs/scenarios_r8.md)
 episode: {steps: 7500, seed: 0}   # a trial: the paper's 7,500 control steps
 roles:               # one role per robot, its own ESP; robots 0-3 red, 4-7 green

@@ -29,7 +29,7 @@ def test_avoidance_pays_new_ground_not_speed(tmp_path):
     # degenerate champion), robot 2 circles at full speed, robot 3 drives into a wall
     scene = fleet(tmp_path, walled(320, 160), 0.25,
                   "teams:\n  red:\n    robots: [[5, 5, 0], [30, 30, 0], [60, 30, 0], "
-                  "[77, 8, 0]]\n")
+                  "[78.5, 8, 0]]\n")
     task = make_task("fleet_avoid", task_params("fleet_avoid", {}), life=100)
     drive = commands(1, 4, steer=2, throttle=2)
     drive["steering"][0, 1:3] = [0, 0, 0, 0, 1]
@@ -41,7 +41,8 @@ def test_avoidance_pays_new_ground_not_speed(tmp_path):
     assert score[0] > 0.8  # about one new 1 m cell per 2 steps, all trial
     assert score[1] < 0.1  # alive all trial, yet it went nowhere
     assert score[1] < score[2] < 0.3 < score[0]  # a wide circle is still the same ground
-    assert score[3] < 0.0  # a few metres of ground, then the crash's 0.5
+    assert score[3] == pytest.approx(task.explored()[0, 3] - task.crash)  # the crash costs
+    assert score[3] < score[1]  # dying in the first steps is worse than circling
 
 
 TASKS = ["fleet_avoid", "fleet_waypoints", "fleet_team_waypoints", "fleet_predator_prey",

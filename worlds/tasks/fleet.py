@@ -42,13 +42,15 @@ from evosub.worlds.tasks.base import Bounds, Task, TaskError
 from evosub.worlds.tasks.coverage import CoverageGrid
 
 TERMS = ("speed", "explore", "visit", "complete", "near", "apart")
-CRASH = 0.1
+CRASH = 0.02
 """Every scenario's cost of a death by collision, on top of the income the death ends (the
-paper: "both involved robots would lose points"). At 0.5 — half of what a trial can pay — the
-first generations' robots, which cannot yet drive far without touching a wall, found circling in
-place safer than roaming (21 generations of obstacle avoidance, the best network of every robot
-at 0.02-0.1); at 0.1, in a 400-step trial, a robot that roams for about 50 steps and then
-crashes already beats one that circles in place, and one that roams and survives beats both."""
+paper: "both involved robots would lose points"). It is small on purpose: in a 400-step trial
+a robot that merely crawls ahead at 0.02 m/s covers about 8 m (0.045), and a cost that dwarfs
+that makes every network that moves faster — and so, before it has learned to steer, crashes —
+score below the crawlers. At 0.5, 21 generations of obstacle avoidance kept every best network
+at 0.02-0.1; at 0.1, 120 generations did (the robots crawled straight ahead and survived,
+docs/results/r8/README.md). At 0.02 a robot that drives at 0.1 m/s for 15 m and then crashes
+beats a crawler, and one that drives and survives beats both."""
 
 
 @dataclass
