@@ -11,9 +11,10 @@ roles:
   robot_8: {robot: 7, outsiders: team}
 task:
   name: fleet_waypoints
-  params: {speed_red: 0.1, speed_green: 0.1, visit_red: 1.0, visit_green: 1.0, complete_red: 0.0,
-    complete_green: 0.0, near_red: 0.0, near_green: 0.0, apart_red: 0.0, apart_green: 0.0,
-    crash: 0.5, distance: 2.0, top_speed: 0.5}
+  params: {speed_red: 0.0, speed_green: 0.0, explore_red: 0.25, explore_green: 0.25,
+    visit_red: 1.0, visit_green: 1.0, complete_red: 0.0, complete_green: 0.0, near_red: 0.0,
+    near_green: 0.0, apart_red: 0.0, apart_green: 0.0, crash: 0.02, distance: 2.0,
+    top_speed: 0.5, cell: 1.0}
 episode: {steps: 400, seed: 0}
 network: {hidden: 6, hidden_activation: linear}
 esp: {population: 51, trials: 2, elitism: 1, crossover_prob: 0.75, mutation_rate: 0.01,
