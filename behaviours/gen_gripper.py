@@ -89,6 +89,7 @@ class GraspFSM(_Reacher):
         speed: float = 0.3,
         back_speed: float = 0.15,
         tol: float = 0.05,
+        close_on_barrier: bool = False,
     ) -> None:
         super().__init__(
             class_channel=class_channel,
@@ -102,6 +103,8 @@ class GraspFSM(_Reacher):
             tol=tol,
         )
         self.back_steps = int(back_steps)
+        # ``close_on_barrier``: an object already between lowered, open fingers is closed on
+        self.close_on_barrier = bool(close_on_barrier)
         b = -self.back_speed
         self._wheels = np.array(
             [[0, 0], [0, 0], [0, 0], [b, b], [0, 0], [0, 0], [0, 0], [0, 0]], float
@@ -115,9 +118,18 @@ class GraspFSM(_Reacher):
         """One transition, then the phase's commands."""
         s = self._sense(inputs)
         bar, late, t = s["barrier"], s["late"], self.timer
+        graspable = s["cls"][:, 0] > self.threshold
+        # Grasp "backs until the optical barrier is on (object well-positioned), closes the
+        # gripper, and lifts the object" (§1.5.1): where identify's probe left the arm down
+        # with the barrier on (``keep_lowered``), the backing is done already, and grasp
+        # closes at once (a choice: the chapter starts grasp with the barrier off, and says
+        # nothing of an object already in place).
+        lowered = (s["arm"] >= 1.0 - self.tol) & (s["fingers"] <= self.tol)
+        in_place = graspable & bar & lowered & self.close_on_barrier
         self.transition(
             [
-                (0, (s["cls"][:, 0] > self.threshold) & ~bar, 1),
+                (0, in_place, 4),
+                (0, graspable & ~bar, 1),
                 (1, ~s["detected"], 0),
                 (1, s["arrived"], 2),
                 (2, (s["arm"] >= 1.0 - self.tol) | late, 3),

@@ -65,6 +65,8 @@ class IdentifyLearner(PhaseMachine):
         speed: float = 0.3,
         back_speed: float = 0.2,
         hypothesis_near: bool = False,
+        keep_lowered: bool = False,
+        scale_to_near: bool = False,
     ) -> None:
         super().__init__()
         self.inputs = ("ir", "barrier", "gripper_state")
@@ -77,6 +79,12 @@ class IdentifyLearner(PhaseMachine):
         # at any distance: a wall seen from afar reads weak, like a small object, and grasp
         # went for it (docs/results/README.md "R2").
         self.hypothesis_near = bool(hypothesis_near)
+        # ``keep_lowered``: a probe that found the barrier on ends there, the arm left down
+        # with the object between the open fingers, for grasp to close on (below)
+        self.keep_lowered = bool(keep_lowered)
+        # ``scale_to_near``: the class emitted from afar is the classifier's on the IR
+        # pattern scaled up to the reading it learned at (below)
+        self.scale_to_near = bool(scale_to_near)
         self.drives = {"wheels": 2, "gripper": 2}
         self.signals = {"object_class": 2, "performance": 1}
         self.lr = float(learning_rate)
@@ -196,6 +204,12 @@ class IdentifyLearner(PhaseMachine):
                 (APPROACH, ~detected, IDLE),
                 (APPROACH, arrived, LOWER),
                 (LOWER, lowered, PROBE),
+                # The chapter's probe "lowers the gripper while backing a little bit. If the
+                # encountered object is graspable, then the light barrier becomes on"; it does
+                # not say the arm goes up again. Left down (a choice), grasp closes on the
+                # object instead of lowering and backing onto it a second time (8 actions
+                # at Φ ≈ 0 per object; docs/results/README.md "R2").
+                (PROBE, finished & self._seen & self.keep_lowered, DONE),
                 (PROBE, finished, RETRACT),
                 (RETRACT, t >= self.retract_steps, DONE),
             ],
@@ -208,6 +222,18 @@ class IdentifyLearner(PhaseMachine):
         front[:, 6:] = 0.0
         bearing, _ = population_vector(front)
         wheels = np.where((ph == APPROACH)[:, None], steer(bearing, self.speed), wheels)
+        if self.scale_to_near:
+            # The classifier learned on patterns captured at the approach's end (front max
+            # at ``near``); from afar a wall reads weak, as a small object does close up, and
+            # the unscaled guess took objects for walls: a robot carrying one dropped it at
+            # the next object it met, inside the arena (docs/results/README.md "R2"). Scaled
+            # so that its front maximum reads ``near``, the pattern's shape is what is
+            # classified — a wall lights several sensors, a small object one or two (a
+            # choice: the chapter says only that identify "formulates a hypothesis").
+            gain = np.where(detected, self.near / np.maximum(prox, 1e-9), 1.0)
+            gain = np.maximum(gain, 1.0)
+            xs = np.concatenate([np.clip(ir * gain[:, None], 0.0, 1.0), np.ones((p, 1))], axis=1)
+            p_now = sigmoid((self.weights * xs).sum(axis=1))
         evidence = detected.astype(float)[:, None] * np.stack([p_now, 1.0 - p_now], axis=1)
         if self.hypothesis_near:
             known = ph == DONE

@@ -43,24 +43,40 @@ architecture:
       # (0.1 for 6 before): at 0.35 s per action a probe still backs the finger tips 2 cm
       # over what is in front, and a wall costs half as many actions at Φ ≈ 0 (hand-set:
       # docs/results/README.md "R2").
+      # scale_to_near: the class it emits from afar is its classifier's on the IR pattern
+      # scaled to the reading it learned at — unscaled, a robot carrying an object took the
+      # next object it met for a wall and dropped its own there, inside the arena (released
+      # outside per life 0.68 -> 1.24, 100 episodes). keep_lowered: a probe that finds the
+      # barrier on leaves the arm down, and grasp (close_on_barrier) closes on the object
+      # at once instead of lowering and backing onto it again. Both choices, see the module.
       config: {near: 0.8, speed: 0.3, back_speed: 0.2, lower_steps: 4, probe_steps: 4,
-               hypothesis_near: true}
+               hypothesis_near: true, scale_to_near: true, keep_lowered: true}
       # Active where something is in front and nothing is held (ir[8], barrier, previous
       # activation, bias). With the preset's IR weights (6 each) a wall lighting all six
       # front sensors beat the barrier's -8: a robot carrying an object explored the wall,
-      # and the probe's open fingers dropped the object inside the arena.
-      activation: {params: [1.5, 1.5, 1.5, 1.5, 1.5, 1.5, 0, 0, -10, 0, -0.5]}
+      # and the probe's open fingers dropped the object inside the arena. The two central
+      # front sensors excite it and their neighbours inhibit it (1.5 on all six before): a
+      # wall met head on lights four or more and is mostly left to avoid, a small object
+      # straight ahead lights the central two (wall probes cost ~15 actions at Φ ≈ 0 each;
+      # 100 episodes 1.14 -> 1.29 with this alone).
+      activation: {params: [0, -2, 3, 3, -2, 0, 0, 0, -10, 0, -0.5]}
       # `evosub pretrain experiments/pretrain_identify.yaml --steps 3000`: 8 robots,
       # 15 simulated minutes each; held-out balanced accuracy 0.99. It keeps
       # learning during life (and re-adapts when the objects change).
       pretrained: {weights: [-0.7102, -6.2542, 2.7475, -0.4103, -7.2616, -1.1279, 0.0, 0.0, 3.7652]}
     - type: grasp
-      # backs at 0.2 for at most 5 actions until the barrier is on (as identify's probe)
-      config: {near: 0.8, speed: 0.3, back_speed: 0.2, back_steps: 5, move_steps: 4}
+      # backs at 0.2 for at most 5 actions until the barrier is on (as identify's probe);
+      # closes at once on an object identify's probe left between the lowered fingers
+      config: {near: 0.8, speed: 0.3, back_speed: 0.2, back_steps: 5, move_steps: 4,
+               close_on_barrier: true}
+      # Active on identify's graspable evidence (ir[0:6], barrier, object_class[2],
+      # previous activation, bias); the barrier weighs -5 (the preset's -8 kept it off
+      # where the probe had left the object between the fingers, barrier on).
+      activation: {params: [0, 0, 0, 0, 0, 0, -5, 10, 0, 0, -5]}
     - type: release
-      # retreats 2 actions after dropping (5 before); wall evidence above 0.25 starts it
+      # retreats 1 action after dropping (5, then 2 before); wall evidence above 0.25 starts it
       config: {near: 0.95, speed: 0.3, back_speed: 0.3, move_steps: 4, abort_lost: true,
-               threshold: 0.25, retreat_steps: 2}
+               threshold: 0.25, retreat_steps: 1}
       # Active only while an object is held: barrier, fingers closed and identify's wall
       # evidence all needed (ir[0:6], barrier, gripper_state[2], object_class[2], previous
       # activation, bias). The preset's genes weigh the fingers as the barrier, so an object

@@ -129,3 +129,22 @@ def test_release_with_abort_lost_gives_up_an_approach_where_nothing_is_sensed():
             assert set(phases) == {"idle"} and bench.barrier.all()
         else:  # the approach times out and the object is dropped in the open
             assert "open" in phases and not bench.barrier.any()
+
+
+def test_grasp_with_close_on_barrier_closes_on_an_object_already_between_lowered_fingers():
+    # identify's probe (keep_lowered) left the arm down, fingers open, the barrier on
+    for close_on_barrier in (True, False):
+        g = GRASP(activation_params=ON, close_on_barrier=close_on_barrier)
+        g.reset(1)
+        bench = Bench(1, d=0.07, arm=1.0, fingers=0.0, barrier=True)
+        phases, cmd = drive(g, bench, [0.9, 0.1], 12, grasp=True)
+        if close_on_barrier:  # no approach, lowering or backing: closed, lifted, held
+            assert order(phases) == ["close", "lift", "done"]
+            assert bench.barrier.all() and (bench.state[0] > [-0.01, 0.95]).all()
+        else:  # the chapter's grasp starts with the barrier off only
+            assert set(phases) == {"idle"}
+    # a wall (no graspable evidence) with the barrier on is never closed on
+    g = GRASP(activation_params=ON, close_on_barrier=True)
+    g.reset(1)
+    phases, _ = drive(g, Bench(1, 0.07, 1.0, 0.0, True), [0.1, 0.9], 5, grasp=True)
+    assert set(phases) == {"idle"}

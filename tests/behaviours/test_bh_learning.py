@@ -141,3 +141,42 @@ def test_identify_with_hypothesis_near_says_graspable_only_close_up_and_wall_at_
 
 def sigmoid_of(x: float) -> float:
     return float(1.0 / (1.0 + np.exp(-x)))
+
+
+def test_identify_with_scale_to_near_classifies_the_pattern_seen_from_afar_by_its_shape():
+    # a classifier that learned close up (front max at near = 0.8): the two central sensors
+    # say "small object", their neighbours "wall"
+    weights = np.r_[0.0, -4.0, 2.0, 2.0, -4.0, 0.0, 0.0, 0.0, 1.0]
+    ir = np.zeros((3, 8))
+    ir[0, 1:5] = 0.2  # a wall from afar: four sensors, weakly
+    ir[1, 2:4] = 0.2  # a small object from afar: the central two, weakly
+    ir[2, 1:5] = 0.8  # the wall at the distance the classifier learned at
+    walls = {}
+    for scale in (True, False):
+        m = IDENTIFY(activation_params=[0.0] * 10 + [-10.0], hypothesis_near=True,
+                     near=0.8, scale_to_near=scale)  # never active: only its signal is read
+        m.reset(3)
+        m.generator.import_state({"weights": weights})
+        _, _, sig = m.step({"ir": ir, "barrier": np.zeros((3, 1)),
+                            "gripper_state": np.zeros((3, 2))})
+        walls[scale] = sig["identify.object_class"][:, 1]
+    assert walls[True][0] > 0.85 and walls[False][0] < 0.5  # unscaled the far wall is unsure
+    assert walls[True][1] < 0.05 and walls[False][1] < 0.2  # the object is no wall either way
+    assert walls[True][2] == walls[False][2] > 0.85  # close up nothing changes
+
+
+def test_identify_with_keep_lowered_leaves_the_arm_down_on_a_graspable_object():
+    from test_bh_gripper import Bench, drive, order
+
+    for keep in (True, False):
+        m = IDENTIFY(activation_params=[0.0] * 10 + [10.0], near=0.5, keep_lowered=keep)
+        m.reset(1)
+        bench = Bench(1, d=0.07, arm=0.0, fingers=0.0, barrier=False)
+        phases, _ = drive(m, bench, [0.0, 0.0], 20, grasp=True)
+        assert order(phases)[:3] == ["approach", "lower", "probe"] and phases[-1] == "done"
+        assert m.generator.probes[0].tolist() == [1, 0]  # one object explored, no wall
+        if keep:  # the object stays between the lowered, open fingers for grasp to close on
+            assert "retract" not in phases
+            assert bench.barrier.all() and bench.state[0].tolist() == [1.0, 0.0]
+        else:
+            assert "retract" in phases and bench.state[0, 0] == 0.0

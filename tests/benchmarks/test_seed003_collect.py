@@ -7,7 +7,7 @@ from script_loader import load_script
 
 collect = load_script("benchmarks/seed003_collect.py")
 
-EPISODES = 8
+EPISODES = 20  # the benchmark's own episodes (seeds 1000-1019); about 10 s on the kinematic engine
 
 
 def test_hand_set_collect_architecture_collects_objects_in_the_shipped_world():
@@ -17,7 +17,7 @@ def test_hand_set_collect_architecture_collects_objects_in_the_shipped_world():
     # scores what the paper says it should: above 1.5
     assert outside.max() >= 1
     assert (fitness[outside >= 1] > 1.5).any()
-    # not a lucky one: several episodes pass 1.5 (20 episodes: 9 of 20), and the robot still
-    # recharges while it collects
-    assert (fitness > 1.5).sum() >= 2
+    # not a lucky one: most episodes pass 1.5 (issue 11: "the hand-set collect architecture
+    # above 1.5 in most episodes first"), and the robot still recharges while it collects
+    assert (fitness > 1.5).sum() > EPISODES // 2
     assert got["full_recharges"].mean() >= 0.5
