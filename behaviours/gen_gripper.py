@@ -90,6 +90,7 @@ class GraspFSM(_Reacher):
         back_speed: float = 0.15,
         tol: float = 0.05,
         close_on_barrier: bool = False,
+        idle_when_unneeded: bool = False,
     ) -> None:
         super().__init__(
             class_channel=class_channel,
@@ -105,6 +106,8 @@ class GraspFSM(_Reacher):
         self.back_steps = int(back_steps)
         # ``close_on_barrier``: an object already between lowered, open fingers is closed on
         self.close_on_barrier = bool(close_on_barrier)
+        # ``idle_when_unneeded``: nothing to grasp, nothing to do (``idle``, below)
+        self.idle_when_unneeded = bool(idle_when_unneeded)
         b = -self.back_speed
         self._wheels = np.array(
             [[0, 0], [0, 0], [0, 0], [b, b], [0, 0], [0, 0], [0, 0], [0, 0]], float
@@ -114,10 +117,9 @@ class GraspFSM(_Reacher):
         )
         self._defer = np.array([True, False, False, False, False, False, False, True])
 
-    def __call__(self, inputs: Mapping[str, np.ndarray], control: np.ndarray) -> GeneratorOutput:
-        """One transition, then the phase's commands."""
-        s = self._sense(inputs)
-        bar, late, t = s["barrier"], s["late"], self.timer
+    def _starts(self, s: Mapping[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+        """``(graspable & barrier off, object in place)``: the two ways a grasp starts."""
+        bar = s["barrier"]
         graspable = s["cls"][:, 0] > self.threshold
         # Grasp "backs until the optical barrier is on (object well-positioned), closes the
         # gripper, and lifts the object" (§1.5.1): where identify's probe left the arm down
@@ -125,11 +127,30 @@ class GraspFSM(_Reacher):
         # closes at once (a choice: the chapter starts grasp with the barrier off, and says
         # nothing of an object already in place).
         lowered = (s["arm"] >= 1.0 - self.tol) & (s["fingers"] <= self.tol)
-        in_place = graspable & bar & lowered & self.close_on_barrier
+        return graspable & ~bar, graspable & bar & lowered & self.close_on_barrier
+
+    def idle(self, inputs: Mapping[str, np.ndarray]) -> np.ndarray | None:
+        """``(P,)`` bool, with ``idle_when_unneeded``: idle and neither start holds, or done
+        (holding the object: grasp's part is over).
+
+        "If the Object-Identification module recognizes a graspable object, and if the
+        optical barrier is off, it moves toward ..." (§1.5.1): otherwise it has nothing to
+        do, and an activation network that rated it highest anyway gave the wheels to a
+        machine that stood still."""
+        if not self.idle_when_unneeded:
+            return None
+        start, in_place = self._starts(self._sense(inputs))
+        return ((self.phase == 0) & ~start & ~in_place) | (self.phase == 6)
+
+    def __call__(self, inputs: Mapping[str, np.ndarray], control: np.ndarray) -> GeneratorOutput:
+        """One transition, then the phase's commands."""
+        s = self._sense(inputs)
+        bar, late, t = s["barrier"], s["late"], self.timer
+        start, in_place = self._starts(s)
         self.transition(
             [
                 (0, in_place, 4),
-                (0, graspable & ~bar, 1),
+                (0, start, 1),
                 (1, ~s["detected"], 0),
                 (1, s["arrived"], 2),
                 (2, (s["arm"] >= 1.0 - self.tol) | late, 3),
@@ -175,6 +196,7 @@ class ReleaseFSM(_Reacher):
         back_speed: float = 0.2,
         tol: float = 0.05,
         abort_lost: bool = False,
+        idle_when_unneeded: bool = False,
     ) -> None:
         super().__init__(
             class_channel=class_channel,
@@ -190,19 +212,33 @@ class ReleaseFSM(_Reacher):
         self.retreat_steps = int(retreat_steps)
         # ``abort_lost``: the approach gives up where nothing is sensed any more (below)
         self.abort_lost = bool(abort_lost)
+        # ``idle_when_unneeded``: nothing held or no wall seen, nothing to do (``idle``)
+        self.idle_when_unneeded = bool(idle_when_unneeded)
         b = -self.back_speed
         self._wheels = np.array([[0, 0], [0, 0], [0, 0], [0, 0], [b, b]], float)
         self._gripper = np.array([[0, 0], [0, 1], [1, 1], [1, 0], [0, 0]], float)
         self._defer = np.array([True, False, False, False, False])
 
+    def _start(self, s: Mapping[str, np.ndarray]) -> np.ndarray:
+        """``(P,)`` bool: wall evidence above ``threshold`` and an object held."""
+        holding = (s["fingers"] > 0.5) & s["barrier"]
+        return (s["cls"][:, 1] > self.threshold) & holding
+
+    def idle(self, inputs: Mapping[str, np.ndarray]) -> np.ndarray | None:
+        """``(P,)`` bool, with ``idle_when_unneeded``: idle and no object held before a wall
+        (Object-Release acts "if the Object-Identification module recognizes a wall",
+        §1.5.1, and has an object to drop only when one is held)."""
+        if not self.idle_when_unneeded:
+            return None
+        return (self.phase == 0) & ~self._start(self._sense(inputs))
+
     def __call__(self, inputs: Mapping[str, np.ndarray], control: np.ndarray) -> GeneratorOutput:
         """One transition, then the phase's commands."""
         s = self._sense(inputs)
-        holding = (s["fingers"] > 0.5) & s["barrier"]
         late = s["late"]
         self.transition(
             [
-                (0, (s["cls"][:, 1] > self.threshold) & holding, 1),
+                (0, self._start(s), 1),
                 # "moves toward the population vector resulting from the activation of the
                 # proximity sensors" (§1.5.1): with nothing sensed there is no wall to reach,
                 # and dropping the object where the approach timed out leaves it in the arena

@@ -67,6 +67,7 @@ class IdentifyLearner(PhaseMachine):
         hypothesis_near: bool = False,
         keep_lowered: bool = False,
         scale_to_near: bool = False,
+        idle_when_clear: bool = False,
     ) -> None:
         super().__init__()
         self.inputs = ("ir", "barrier", "gripper_state")
@@ -85,6 +86,8 @@ class IdentifyLearner(PhaseMachine):
         # ``scale_to_near``: the class emitted from afar is the classifier's on the IR
         # pattern scaled up to the reading it learned at (below)
         self.scale_to_near = bool(scale_to_near)
+        # ``idle_when_clear``: nothing in front, nothing to do (``idle``, below)
+        self.idle_when_clear = bool(idle_when_clear)
         self.drives = {"wheels": 2, "gripper": 2}
         self.signals = {"object_class": 2, "performance": 1}
         self.lr = float(learning_rate)
@@ -138,6 +141,18 @@ class IdentifyLearner(PhaseMachine):
     def performance(self) -> np.ndarray:
         """``(P,)`` moving-window average of ±1 classification outcomes."""
         return self.window.mean
+
+    def idle(self, inputs: Mapping[str, np.ndarray]) -> np.ndarray | None:
+        """``(P,)`` bool, with ``idle_when_clear``: not exploring and nothing in front.
+
+        "If some sensors are active, it formulates a hypothesis" (§1.5.1): with none active
+        it has nothing to do, and an activation network that rated it highest there gave the
+        wheels to a machine that stood still (85 actions in one life; random stage-2 genes
+        did so in most lives). """
+        if not self.idle_when_clear:
+            return None
+        clear = inputs["ir"][:, FRONT].max(axis=1) < self.detect
+        return (self.phase == IDLE) & clear
 
     @property
     def done(self) -> np.ndarray:

@@ -39,6 +39,13 @@ architecture:
           [-0.6736, 0.0999, 0.3626, 0.2003, -0.3287, -0.3282, -0.3906, -0.8782, 6.0991],
           [-0.5243, 0.5830, 1.7720, 2.7504, 1.9530, -1.9441, -1.2224, -1.1576, -2.2555]]
     - type: identify
+      # idle_when_clear (identify), idle_when_unneeded (grasp, release): a module whose
+      # machine is idle and whose start condition does not hold has nothing to do and stays
+      # inactive whatever its activation network says (the generators' `idle` hook, as
+      # avoid's). Random stage-2 genes on the hand-set stage 1 (200 episodes): without it
+      # Φ + bonuses 0.064, 1 grasp in 200 lives, recharging 0.22 per life — an always-on
+      # new module held the wheels standing still; with it 0.339, 17 lives grasp, 0.85
+      # recharges. The hand-set architecture: 1.727 -> 1.780 (100 episodes).
       # The chapter gives no speeds or step counts. Backing at 0.2 for at most 4 actions
       # (0.1 for 6 before): at 0.35 s per action a probe still backs the finger tips 2 cm
       # over what is in front, and a wall costs half as many actions at Φ ≈ 0 (hand-set:
@@ -50,7 +57,8 @@ architecture:
       # barrier on leaves the arm down, and grasp (close_on_barrier) closes on the object
       # at once instead of lowering and backing onto it again. Both choices, see the module.
       config: {near: 0.8, speed: 0.3, back_speed: 0.2, lower_steps: 4, probe_steps: 4,
-               hypothesis_near: true, scale_to_near: true, keep_lowered: true}
+               hypothesis_near: true, scale_to_near: true, keep_lowered: true,
+               idle_when_clear: true}
       # Active where something is in front and nothing is held (ir[8], barrier, previous
       # activation, bias). With the preset's IR weights (6 each) a wall lighting all six
       # front sensors beat the barrier's -8: a robot carrying an object explored the wall,
@@ -68,7 +76,7 @@ architecture:
       # backs at 0.2 for at most 5 actions until the barrier is on (as identify's probe);
       # closes at once on an object identify's probe left between the lowered fingers
       config: {near: 0.8, speed: 0.3, back_speed: 0.2, back_steps: 5, move_steps: 4,
-               close_on_barrier: true}
+               close_on_barrier: true, idle_when_unneeded: true}
       # Active on identify's graspable evidence (ir[0:6], barrier, object_class[2],
       # previous activation, bias); the barrier weighs -5 (the preset's -8 kept it off
       # where the probe had left the object between the fingers, barrier on).
@@ -76,7 +84,7 @@ architecture:
     - type: release
       # retreats 1 action after dropping (5, then 2 before); wall evidence above 0.25 starts it
       config: {near: 0.95, speed: 0.3, back_speed: 0.3, move_steps: 4, abort_lost: true,
-               threshold: 0.25, retreat_steps: 1}
+               threshold: 0.25, retreat_steps: 1, idle_when_unneeded: true}
       # Active only while an object is held: barrier, fingers closed and identify's wall
       # evidence all needed (ir[0:6], barrier, gripper_state[2], object_class[2], previous
       # activation, bias). The preset's genes weigh the fingers as the barrier, so an object

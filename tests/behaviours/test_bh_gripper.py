@@ -148,3 +148,24 @@ def test_grasp_with_close_on_barrier_closes_on_an_object_already_between_lowered
     g.reset(1)
     phases, _ = drive(g, Bench(1, 0.07, 1.0, 0.0, True), [0.1, 0.9], 5, grasp=True)
     assert set(phases) == {"idle"}
+
+
+def test_grasp_and_release_with_idle_when_unneeded_stay_inactive_with_nothing_to_do():
+    # an activation network that says "active" everywhere (bias +10)
+    cases = [  # module, bench (d, arm, fingers, barrier), identify's class, has work to do
+        (GRASP, (0.07, 0.0, 0.0, False), [0.9, 0.1], True),  # graspable, barrier off
+        (GRASP, (0.07, 0.0, 0.0, False), [0.1, 0.9], False),  # a wall
+        (GRASP, (0.07, 0.0, 1.0, True), [0.9, 0.1], False),  # already holding it
+        (RELEASE, (0.07, 0.0, 1.0, True), [0.1, 0.9], True),  # holding, at a wall
+        (RELEASE, (0.07, 0.0, 0.0, False), [0.1, 0.9], False),  # a wall, nothing held
+        (RELEASE, (0.07, 0.0, 1.0, True), [0.9, 0.1], False),  # holding, at an object
+    ]
+    for preset, (d, arm, fingers, barrier), cls, work in cases:
+        levels = {}
+        for flag in (True, False):
+            n = 11 if preset is GRASP else 13
+            m = preset(activation_params=np.r_[np.zeros(n - 1), 10.0], idle_when_unneeded=flag)
+            m.reset(1)
+            levels[flag] = m.compute_activation(Bench(1, d, arm, fingers, barrier).obs(cls))[0]
+        assert levels[False] > 0.9  # the network alone: active
+        assert (levels[True] > 0.9) == work  # the hook: active only with something to do

@@ -180,3 +180,15 @@ def test_identify_with_keep_lowered_leaves_the_arm_down_on_a_graspable_object():
             assert bench.barrier.all() and bench.state[0].tolist() == [1.0, 0.0]
         else:
             assert "retract" in phases and bench.state[0, 0] == 0.0
+
+
+def test_identify_with_idle_when_clear_stays_inactive_with_nothing_in_front():
+    ir = np.zeros((2, 8))
+    ir[1, 2] = 0.5  # something in front of entry 1 only
+    obs = {"ir": ir, "barrier": np.zeros((2, 1)), "gripper_state": np.zeros((2, 2))}
+    for flag in (True, False):
+        m = IDENTIFY(activation_params=[0.0] * 10 + [10.0], idle_when_clear=flag)  # always on
+        m.reset(2)
+        level = m.compute_activation(obs)
+        assert level[1] > 0.9  # something to explore: active either way
+        assert (level[0] < 0.1) == flag  # nothing in front: idle with the hook only
