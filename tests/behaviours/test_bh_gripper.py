@@ -129,3 +129,43 @@ def test_release_with_abort_lost_gives_up_an_approach_where_nothing_is_sensed():
             assert set(phases) == {"idle"} and bench.barrier.all()
         else:  # the approach times out and the object is dropped in the open
             assert "open" in phases and not bench.barrier.any()
+
+
+def test_grasp_with_close_on_barrier_closes_on_an_object_already_between_lowered_fingers():
+    # identify's probe (keep_lowered) left the arm down, fingers open, the barrier on
+    for close_on_barrier in (True, False):
+        g = GRASP(activation_params=ON, close_on_barrier=close_on_barrier)
+        g.reset(1)
+        bench = Bench(1, d=0.07, arm=1.0, fingers=0.0, barrier=True)
+        phases, cmd = drive(g, bench, [0.9, 0.1], 12, grasp=True)
+        if close_on_barrier:  # no approach, lowering or backing: closed, lifted, held
+            assert order(phases) == ["close", "lift", "done"]
+            assert bench.barrier.all() and (bench.state[0] > [-0.01, 0.95]).all()
+        else:  # the chapter's grasp starts with the barrier off only
+            assert set(phases) == {"idle"}
+    # a wall (no graspable evidence) with the barrier on is never closed on
+    g = GRASP(activation_params=ON, close_on_barrier=True)
+    g.reset(1)
+    phases, _ = drive(g, Bench(1, 0.07, 1.0, 0.0, True), [0.1, 0.9], 5, grasp=True)
+    assert set(phases) == {"idle"}
+
+
+def test_grasp_and_release_with_idle_when_unneeded_stay_inactive_with_nothing_to_do():
+    # an activation network that says "active" everywhere (bias +10)
+    cases = [  # module, bench (d, arm, fingers, barrier), identify's class, has work to do
+        (GRASP, (0.07, 0.0, 0.0, False), [0.9, 0.1], True),  # graspable, barrier off
+        (GRASP, (0.07, 0.0, 0.0, False), [0.1, 0.9], False),  # a wall
+        (GRASP, (0.07, 0.0, 1.0, True), [0.9, 0.1], False),  # already holding it
+        (RELEASE, (0.07, 0.0, 1.0, True), [0.1, 0.9], True),  # holding, at a wall
+        (RELEASE, (0.07, 0.0, 0.0, False), [0.1, 0.9], False),  # a wall, nothing held
+        (RELEASE, (0.07, 0.0, 1.0, True), [0.9, 0.1], False),  # holding, at an object
+    ]
+    for preset, (d, arm, fingers, barrier), cls, work in cases:
+        levels = {}
+        for flag in (True, False):
+            n = 11 if preset is GRASP else 13
+            m = preset(activation_params=np.r_[np.zeros(n - 1), 10.0], idle_when_unneeded=flag)
+            m.reset(1)
+            levels[flag] = m.compute_activation(Bench(1, d, arm, fingers, barrier).obs(cls))[0]
+        assert levels[False] > 0.9  # the network alone: active
+        assert (levels[True] > 0.9) == work  # the hook: active only with something to do
