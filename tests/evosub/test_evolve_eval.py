@@ -18,7 +18,7 @@ from evosub.run.evaluate import Chunk, ChunkEvaluator, Evaluator
 from evosub.run.optimisers import make_optimiser
 from evosub.run.setup import EvalSetup, episode_seed, install, stage_setup
 from evosub.spec.experiment import load_experiment
-from evosub.worlds.bullet import BulletWorld
+from evosub.worlds.engines import make_world
 from evosub.worlds.tasks import arena_bounds, make_task
 
 STEPS = 25
@@ -83,9 +83,12 @@ def test_episode_seeds_depend_on_generation_individual_and_trial(recharge_setup)
     assert len({*f.ravel(), *later.ravel()}) > 2  # other starts, other scores
 
 
-def test_evaluator_fitness_equals_the_fitness_of_a_replayed_episode():
-    """What `evosub replay` shows is what evolution scored (the collect task, with objects)."""
-    setup = _setup("collect", stage=1, trials=1)
+@pytest.mark.parametrize("engine", ["kinematic", "pybullet"])
+def test_evaluator_fitness_equals_the_fitness_of_a_replayed_episode(engine):
+    """What `evosub replay` shows is what evolution scored (the collect task, with objects), on
+    the engine that scored it: the engines agree within tolerances (tests/worlds), not bit for
+    bit, so a kinematic score is replayed on the kinematic engine."""
+    setup = replace(_setup("collect", stage=1, trials=1), engine=engine)
     genes = _genes(setup, 1)
     ev = ChunkEvaluator(setup)
     try:
@@ -93,7 +96,7 @@ def test_evaluator_fitness_equals_the_fitness_of_a_replayed_episode():
     finally:
         ev.close()
     task = make_task(setup.task.name, setup.task.params, life=STEPS)
-    with BulletWorld(setup.world, 1) as world:
+    with make_world(setup.world, 1, engine) as world:
         ctl = setup.controller()
         install(ctl, setup.gmap, genes)
         task.reset(1, arena_bounds(setup.world.arena.segments()))
