@@ -149,8 +149,10 @@ class AvoidLearner(Generator):
         x[:, -1] = 1.0
         return x
 
-    def _softmax(self, x: np.ndarray) -> np.ndarray:
-        z = (self.weights * x[:, None, :]).sum(axis=2)
+    def _softmax(self, x: np.ndarray, rows: np.ndarray | None = None) -> np.ndarray:
+        """The policy for features ``x`` of every entry, or of the entries ``rows`` only."""
+        w = self.weights if rows is None else self.weights[rows]
+        z = (w * x[:, None, :]).sum(axis=2)
         if self.beta != 1.0:
             z *= self.beta
         z -= z.max(axis=1, keepdims=True)
@@ -175,12 +177,19 @@ class AvoidLearner(Generator):
             grad = (target - self._pi[rows])[:, :, None] * self._x[rows][:, None, :]
             self.weights[rows] += step[:, None, None] * grad
         self.switch.update(self.window)
-        x = self._features(ir)
-        pi = self._softmax(x)
-        u = self.random.uniform(1)
-        a = np.minimum((u > np.cumsum(pi, axis=1)).sum(axis=1), 3)
-        self.action, self._x, self._pi, self._prox = a, x, pi, prox
+        # Only an executed action is ever used (its wheels, and next step its reinforcement),
+        # so the policy is computed and sampled for the entries with control alone: every
+        # stream still advances by one draw, and each entry's numbers are those it would get
+        # with the whole batch sampled. Entries without control get wheels 0 (not executed).
+        act = np.flatnonzero(control)
+        u = self.random.uniform(1, rows=act)
+        wheels = np.zeros((ir.shape[0], 2))
+        if act.size:
+            x = self._features(ir[act])
+            pi = self._softmax(x, act)
+            a = np.minimum((u > np.cumsum(pi, axis=1)).sum(axis=1), 3)
+            self.action[act], self._x[act], self._pi[act] = a, x, pi
+            wheels[act] = self.table[a]
+        self._prox = prox
         self._pending = control.copy()
-        return GeneratorOutput(
-            {"wheels": self.table[a]}, {"performance": self.window.mean[:, None]}
-        )
+        return GeneratorOutput({"wheels": wheels}, {"performance": self.window.mean[:, None]})

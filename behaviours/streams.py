@@ -74,10 +74,18 @@ class EntryRandom:
         self.keys[mask] = _mix(draw_keys(mask, rng) ^ _GAMMA)
         self.counter[mask] = 0
 
-    def uniform(self, n: int) -> np.ndarray:
-        """``(P, n)`` floats in [0, 1), then advance every entry's counter by one."""
+    def uniform(self, n: int, rows: np.ndarray | None = None) -> np.ndarray:
+        """``(P, n)`` floats in [0, 1), then advance every entry's counter by one.
+
+        With ``rows`` (entry indices), only those entries' numbers are computed, ``(len(rows),
+        n)``, the same as ``uniform(n)[rows]``: every counter still advances, so an entry's
+        sequence does not depend on whether its numbers were wanted (a learner that only
+        samples where its action is executed pays for those entries alone).
+        """
         self.counter += np.uint64(1)
-        base = _mix(self.keys ^ _mix(self.counter * _GAMMA))
+        keys, counter = (self.keys, self.counter) if rows is None else (
+            self.keys[rows], self.counter[rows])
+        base = _mix(keys ^ _mix(counter * _GAMMA))
         if n == 1:  # the same numbers as below, without the broadcast
             x = _mix(base + _GAMMA)[:, None]
         else:
