@@ -57,10 +57,14 @@ class Arbiter:
         n_bits = m + self.exclusive.size
         self._bits = 1 << np.arange(m, dtype=np.int64)
         self._lock_bits = 1 << np.arange(m, n_bits, dtype=np.int64)
-        self._table = self._components(n_bits) if n_bits <= MAX_TABLE_BITS else None
+        self._table: np.ndarray | None = None
+        if n_bits <= MAX_TABLE_BITS:
+            self._table, self._edges, self._lock = self._components(n_bits)
+        self._rows = np.zeros(0, dtype=np.int64)
 
-    def _components(self, n_bits: int) -> np.ndarray:
-        """``same`` for every key: ``(K, M, M)`` for shared links, ``(P, K, M, M)`` per entry."""
+    def _components(self, n_bits: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``same`` and the active edges for every key — ``(K, M, M)`` for shared links,
+        ``(P, K, M, M)`` per entry — and the locked modules of every key, ``(K, M)``."""
         m = self.links.shape[-1]
         keys = np.arange(1 << n_bits, dtype=np.int64)
         active = (keys[:, None] & self._bits) != 0
@@ -73,7 +77,9 @@ class Arbiter:
         flat = edges.reshape(-1, m, m)
         reach = transitive_closure(flat)
         same = (reach & np.swapaxes(reach, 1, 2)).reshape(edges.shape)
-        return same[0] if self.links.ndim == 2 else same
+        if self.links.ndim == 2:
+            return same[0], edges[0], lock
+        return same, edges, lock
 
     def __call__(self, levels: np.ndarray, locked: np.ndarray | None = None) -> Arbitration:
         """The rule for finite activation ``levels (P, M)`` (a controller's, already
@@ -81,17 +87,24 @@ class Arbiter:
         active = levels > self.threshold
         lock = None
         key = active.astype(np.int64) @ self._bits
-        if self.exclusive.size and locked is not None:
+        locking = bool(self.exclusive.size) and locked is not None
+        if locking:
             held = locked & active[:, self.exclusive]
-            lock = np.zeros_like(active)
-            lock[:, self.exclusive] = held
             key += held.astype(np.int64) @ self._lock_bits
-        edges = active_edges(self.links, active, lock)
         if self._table is None:
+            if locking:
+                lock = np.zeros_like(active)
+                lock[:, self.exclusive] = held
+            edges = active_edges(self.links, active, lock)
             reach = transitive_closure(edges)
             same = reach & np.swapaxes(reach, 1, 2)
-        elif self._table.ndim == 3:
-            same = self._table[key]
-        else:
-            same = self._table[np.arange(levels.shape[0]), key]
-        return decide(levels, active, edges, same, self.drives, lock)
+            return decide(levels, active, edges, same, self.drives, lock)
+        # the key fixes the active edges and the locked modules too: look them up as well
+        if locking:
+            lock = self._lock[key]
+        if self._table.ndim == 3:
+            return decide(levels, active, self._edges[key], self._table[key], self.drives, lock)
+        if self._rows.size != levels.shape[0]:
+            self._rows = np.arange(levels.shape[0])
+        at = (self._rows, key)
+        return decide(levels, active, self._edges[at], self._table[at], self.drives, lock)

@@ -147,6 +147,9 @@ class Controller:
         self._exclusive = [
             i for i, m in enumerate(self.modules) if m.latch is not None and m.latch.exclusive
         ]
+        # (resource, its column in the winners) of each module's drives, looked up once
+        self._drive_columns = [[(r, self.resources.index(r)) for r in m.drives]
+                               for m in self.modules]
         self._slices = TimeSliceState(len(self.resources))
         self._arbiter: Arbiter | None = None  # built for the installed links on first step
         self.batch_size = 0
@@ -309,7 +312,9 @@ class Controller:
         for i, mod in enumerate(self.modules):
             levels[:, i] = mod.compute_activation(views[i], None if extra is None else extra[:, i])
         locked = None
-        if self._exclusive:
+        if len(self._exclusive) == 1:  # recharge's: no stack for one column
+            locked = self.modules[self._exclusive[0]].locked[:, None]
+        elif self._exclusive:
             locked = np.stack([self.modules[i].locked for i in self._exclusive], axis=1)
         if self._arbiter is None:
             links = np.zeros((n, n), dtype=bool) if self.weighted else self._links
@@ -317,12 +322,12 @@ class Controller:
         det = self._arbiter(levels, locked)
         winners = self._slices.apply(det.winners, det.active, self.time_slices)
         commands = {
-            r: last.copy() if RESOURCES[r].default == "hold" else np.zeros_like(last)
+            r: last.copy() if RESOURCES[r].default == "hold" else np.zeros(last.shape)
             for r, last in self._last.items()
         }
         signals: dict[str, np.ndarray] = {}
         for i, mod in enumerate(self.modules):
-            won = {r: winners[:, self.resources.index(r)] == i for r in mod.drives}
+            won = {r: winners[:, k] == i for r, k in self._drive_columns[i]}
             out = mod.act(views[i], won)
             for r in mod.drives:
                 use = (won[r] & ~out.defer[r])[:, None]

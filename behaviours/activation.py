@@ -60,6 +60,8 @@ class ActivationNetwork:
         self.recurrent = bool(recurrent)
         self.n_params = self.n_inputs + int(self.recurrent) + 1
         self.params = np.zeros((1, self.n_params))
+        self._parts: tuple[np.ndarray, ...] = ()
+        self._parts_of: np.ndarray | None = None
 
     def set_params(self, params: np.ndarray) -> None:
         """Set ``(P, n_params)`` or shared ``(n_params,)`` weights."""
@@ -67,12 +69,21 @@ class ActivationNetwork:
 
     def net(self, x: np.ndarray, prev: np.ndarray) -> np.ndarray:
         """Pre-sigmoid net input ``(P,)`` for features ``x (P, n_inputs)``."""
-        w = self.params
-        n = self.n_inputs
-        s = (x * w[:, :n]).sum(axis=1) if n else np.zeros(x.shape[0])
+        w_in, w_self, bias = self._split()
+        s = (x * w_in).sum(axis=1) if self.n_inputs else np.zeros(x.shape[0])
         if self.recurrent:
-            s = s + w[:, n] * prev
-        return s + w[:, -1]
+            s = s + w_self * prev
+        return s + bias
+
+    def _split(self) -> tuple[np.ndarray, ...]:
+        """Contiguous copies of the input weights, the self weight and the bias, made once
+        per parameter array rather than sliced (strided) every step: the same numbers, and
+        a product with a contiguous block is cheaper at a population's batch size."""
+        if self._parts_of is not self.params:
+            w, n = self.params, self.n_inputs
+            self._parts = (np.ascontiguousarray(w[:, :n]), w[:, n].copy(), w[:, -1].copy())
+            self._parts_of = w
+        return self._parts
 
     def __call__(self, x: np.ndarray, prev: np.ndarray) -> np.ndarray:
         """Activation level ``(P,)`` in [0, 1]."""

@@ -28,9 +28,12 @@ _M2 = np.uint64(0x94D049BB133111EB)
 
 def _mix(z: np.ndarray) -> np.ndarray:
     """SplitMix64 finaliser on a uint64 array (array ops wrap silently, as intended)."""
-    z = (z ^ (z >> np.uint64(30))) * _M1
-    z = (z ^ (z >> np.uint64(27))) * _M2
-    return z ^ (z >> np.uint64(31))
+    z = z ^ (z >> np.uint64(30))  # a fresh array: the rest works in place on it
+    z *= _M1
+    z ^= z >> np.uint64(27)
+    z *= _M2
+    z ^= z >> np.uint64(31)
+    return z
 
 
 def draw_keys(mask: np.ndarray, rng: RngLike) -> np.ndarray:
