@@ -87,12 +87,12 @@ class Arbiter:
         active = levels > self.threshold
         lock = None
         key = active.astype(np.int64) @ self._bits
-        locking = bool(self.exclusive.size) and locked is not None
-        if locking:
-            held = locked & active[:, self.exclusive]
+        held = None if locked is None or not self.exclusive.size else (
+            locked & active[:, self.exclusive])
+        if held is not None:
             key += held.astype(np.int64) @ self._lock_bits
         if self._table is None:
-            if locking:
+            if held is not None:
                 lock = np.zeros_like(active)
                 lock[:, self.exclusive] = held
             edges = active_edges(self.links, active, lock)
@@ -100,7 +100,7 @@ class Arbiter:
             same = reach & np.swapaxes(reach, 1, 2)
             return decide(levels, active, edges, same, self.drives, lock)
         # the key fixes the active edges and the locked modules too: look them up as well
-        if locking:
+        if held is not None:
             lock = self._lock[key]
         if self._table.ndim == 3:
             return decide(levels, active, self._edges[key], self._table[key], self.drives, lock)
