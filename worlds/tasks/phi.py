@@ -105,7 +105,9 @@ class PhiTask(Task):
         left, right = wheels[:, 0], wheels[:, 1]
         v = 0.5 * (np.abs(left) + np.abs(right))
         dv = np.minimum(0.5 * np.abs(left - right), 1.0)
-        i = np.clip(np.max(obs["ir"], axis=1), 0.0, 1.0)
+        # np.minimum/np.maximum and the method: the same numbers as np.clip(np.max(...)),
+        # without the two Python wrappers, every control step
+        i = np.minimum(np.maximum(obs["ir"].max(axis=1), 0.0), 1.0)
         return v * (1.0 - np.sqrt(dv)) * (1.0 - i)
 
     def step(
