@@ -34,6 +34,7 @@ import numpy as np
 from evosub.arbitration.arbiter import Arbiter
 from evosub.arbitration.controller_json import controller_to_dict, decode_controller
 from evosub.arbitration.graph import LinkSpec, links_to_matrix, matrix_to_graph
+from evosub.arbitration.stack import NetworkStack
 from evosub.arbitration.timeslice import TimeSliceState
 from evosub.behaviours import (
     ACTIVE_THRESHOLD,
@@ -150,6 +151,7 @@ class Controller:
         # (resource, its column in the winners) of each module's drives, looked up once
         self._drive_columns = [[(r, self.resources.index(r)) for r in m.drives]
                                for m in self.modules]
+        self._stack = NetworkStack(self.modules)
         self._slices = TimeSliceState(len(self.resources))
         self._arbiter: Arbiter | None = None  # built for the installed links on first step
         self.batch_size = 0
@@ -309,8 +311,12 @@ class Controller:
             w = np.broadcast_to(self._links, (p, n, n)) * ~np.eye(n, dtype=bool)
             extra = (self._prev_active[:, :, None] * w).sum(axis=1)
         levels = np.empty((p, n))
+        nets: dict[int, np.ndarray] = {}
+        if self._stack:  # the stackable modules' networks in one computation
+            nets = dict(zip(self._stack.members, self._stack(channels, p), strict=True))
         for i, mod in enumerate(self.modules):
-            levels[:, i] = mod.compute_activation(views[i], None if extra is None else extra[:, i])
+            levels[:, i] = mod.compute_activation(
+                views[i], None if extra is None else extra[:, i], nets.get(i))
         locked = None
         if len(self._exclusive) == 1:  # recharge's: no stack for one column
             locked = self.modules[self._exclusive[0]].locked[:, None]

@@ -195,7 +195,13 @@ class Module(Configurable):
         """Hook: activation level ``(P,)`` in [0, 1]; default: the network, then the latch,
         then 0 wherever the generator is :meth:`~Generator.idle` (nothing to do)."""
         x = gather(inputs, self._parsed, self.batch_size)
-        level = self.network(x, self.level)
+        return self.gate(self.network(x, self.level), inputs)
+
+    def gate(self, level: np.ndarray, inputs: Mapping[str, np.ndarray]) -> np.ndarray:
+        """The default :meth:`activation` after its network's ``level``: the latch, then 0
+        where the generator is idle. Separate so that a controller which computes all its
+        modules' networks as one stacked computation (:mod:`evosub.arbitration.stack`) can
+        hand each module its network's output."""
         if self.latch is not None:
             held = self.latch.holds(inputs, self.generator, self.in_control)
             self.locked = held & self.latch.exclusive
@@ -220,16 +226,20 @@ class Module(Configurable):
 
     # ----------------------------------------------------------------- fixed protocol
     def compute_activation(
-        self, inputs: Mapping[str, np.ndarray], extra_net: np.ndarray | None = None
+        self, inputs: Mapping[str, np.ndarray], extra_net: np.ndarray | None = None,
+        network: np.ndarray | None = None,
     ) -> np.ndarray:
         """Phase 1: the activation level ``(P,)``, finite, in [0, 1].
 
         ``extra_net`` is added to the level's logit (weighted links, the evolution-and-learning
-        chapter footnote 8).
+        chapter footnote 8). ``network``: the output of this module's activation network for
+        these inputs, already computed (only for a module with the default :meth:`activation`
+        hook; it then goes through :meth:`gate`).
         The result is also remembered as the "previous activation" for the next step.
         """
         self._require_batch()
-        level = np.asarray(self.activation(inputs), dtype=float)
+        raw = self.activation(inputs) if network is None else self.gate(network, inputs)
+        level = np.asarray(raw, dtype=float)
         if extra_net is not None:
             level = sigmoid(logit(level) + extra_net)
         finite = np.isfinite(level)
