@@ -81,3 +81,19 @@ def test_reset_mask_restores_only_those_entries():
     assert np.array_equal(m.generator.weights[[0, 2]], before[[0, 2]])
     assert not m.generator.weights[1].any()
     assert m.generator.window.count.tolist() == [count[0], 0, count[2]]
+
+
+def test_entry_streams_for_some_rows_are_those_rows_of_all():
+    """``uniform(n, rows)`` gives ``uniform(n)[rows]`` and still advances every stream: avoid
+    samples only where its action is executed, and nobody's numbers change with that."""
+    every, some = EntryRandom(), EntryRandom()
+    for s in (every, some):
+        s.allocate(6)
+        s.seed(np.ones(6, bool), [np.random.default_rng(i) for i in range(6)])
+    picks = [np.array([], dtype=np.int64), np.array([0, 3, 5]), np.arange(6), np.array([4])]
+    for t in range(12):
+        rows = picks[t % len(picks)]
+        for n in (1, 3):
+            full = every.uniform(n)
+            assert np.array_equal(some.uniform(n, rows=rows), full[rows])
+    assert np.array_equal(every.counter, some.counter)
