@@ -28,9 +28,12 @@ _M2 = np.uint64(0x94D049BB133111EB)
 
 def _mix(z: np.ndarray) -> np.ndarray:
     """SplitMix64 finaliser on a uint64 array (array ops wrap silently, as intended)."""
-    z = (z ^ (z >> np.uint64(30))) * _M1
-    z = (z ^ (z >> np.uint64(27))) * _M2
-    return z ^ (z >> np.uint64(31))
+    z = z ^ (z >> np.uint64(30))  # a fresh array: the rest works in place on it
+    z *= _M1
+    z ^= z >> np.uint64(27)
+    z *= _M2
+    z ^= z >> np.uint64(31)
+    return z
 
 
 def draw_keys(mask: np.ndarray, rng: RngLike) -> np.ndarray:
@@ -74,10 +77,18 @@ class EntryRandom:
         self.keys[mask] = _mix(draw_keys(mask, rng) ^ _GAMMA)
         self.counter[mask] = 0
 
-    def uniform(self, n: int) -> np.ndarray:
-        """``(P, n)`` floats in [0, 1), then advance every entry's counter by one."""
+    def uniform(self, n: int, rows: np.ndarray | None = None) -> np.ndarray:
+        """``(P, n)`` floats in [0, 1), then advance every entry's counter by one.
+
+        With ``rows`` (entry indices), only those entries' numbers are computed, ``(len(rows),
+        n)``, the same as ``uniform(n)[rows]``: every counter still advances, so an entry's
+        sequence does not depend on whether its numbers were wanted (a learner that only
+        samples where its action is executed pays for those entries alone).
+        """
         self.counter += np.uint64(1)
-        base = _mix(self.keys ^ _mix(self.counter * _GAMMA))
+        keys, counter = (self.keys, self.counter) if rows is None else (
+            self.keys[rows], self.counter[rows])
+        base = _mix(keys ^ _mix(counter * _GAMMA))
         if n == 1:  # the same numbers as below, without the broadcast
             x = _mix(base + _GAMMA)[:, None]
         else:
