@@ -20,10 +20,9 @@ import numpy as np
 
 from evosub import __version__
 from evosub.commands.arguments import Parser, add_commands
-from evosub.errors import SpecError
+from evosub.errors import EvaluationsFailedError, SpecError
 from evosub.pipes import quiet_exit, stdout_closed
 from evosub.registry import allow_packages
-from evosub.run.failures import EvaluationsFailedError
 
 EXIT_BAD_INPUT = 2
 

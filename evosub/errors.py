@@ -44,6 +44,11 @@ class SpecError(Exception):
         return f"{where}{key} {self.message}"
 
 
+class EvaluationsFailedError(RuntimeError):
+    """Every evaluation of a generation raised (:mod:`evosub.run.failures`): a bug or an input
+    the checks missed, printed by the CLI as one line with exit status 1."""
+
+
 class SpecValueError(ValueError):
     """Raised by a spec dataclass's ``__post_init__`` to reject one field's value."""
 

@@ -13,9 +13,9 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from evosub.errors import EvaluationsFailedError
 
-class EvaluationsFailedError(RuntimeError):
-    """Every evaluation of a generation raised."""
+__all__ = ["EvaluationsFailedError", "stop_if_all_failed"]
 
 
 def stop_if_all_failed(fitness: np.ndarray, errors: Sequence[str], what: str) -> None:

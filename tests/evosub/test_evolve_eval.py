@@ -13,6 +13,7 @@ import pytest
 
 from evosub.commands.episode import run_episode
 from evosub.commands.runs import prepare_experiment
+from evosub.errors import EvaluationsFailedError
 from evosub.run.backends import InProcessBackend, ProcessPoolBackend
 from evosub.run.evaluate import Chunk, ChunkEvaluator, Evaluator
 from evosub.run.optimisers import make_optimiser
@@ -113,14 +114,20 @@ def test_evaluator_fitness_equals_the_fitness_of_a_replayed_episode(engine):
 def test_a_failing_evaluation_scores_nan_and_is_logged(recharge_setup, caplog):
     bad = replace(recharge_setup, task=replace(recharge_setup.task, name="collect",
                                                params={"grasp_bonus": 0.5}))
-    evaluator = Evaluator(InProcessBackend())
-    evaluator.configure(bad)  # collect needs a gripper world: its events lack "holding"
+    chunk = ChunkEvaluator(bad)  # collect needs a gripper world: its events lack "holding"
     try:
-        with caplog.at_level(logging.ERROR, logger="evosub.run.evaluate"):
-            raw = evaluator.evaluate(_genes(bad, 2), generation=0)
+        result = chunk.evaluate(Chunk(0, np.arange(2), _genes(bad, 2)))
+    finally:
+        chunk.close()
+    assert np.isnan(result.fitness).all() and "holding" in result.errors[0]
+    evaluator = Evaluator(InProcessBackend())
+    evaluator.configure(bad)
+    try:  # 2 genomes x 2 trials, all failed: logged, then the run cannot go on
+        with caplog.at_level(logging.ERROR, logger="evosub.run.evaluate"), pytest.raises(
+                EvaluationsFailedError, match="generation 0: every one of its 4 evaluations"):
+            evaluator.evaluate(_genes(bad, 2), generation=0)
     finally:
         evaluator.close()
-    assert np.isnan(raw).all()
     assert "an evaluation failed" in caplog.text and "holding" in caplog.text
 
 
