@@ -124,3 +124,10 @@ def check_keyword_types(func: Callable[..., Any], params: Mapping[str, Any], wha
 def bad_value(field_name: str, value: object, expected: str) -> SpecValueError:
     """The usual value error: ``got -1 (expected >= 1)`` — what was there and what belongs."""
     return SpecValueError(field_name, f"got {value} (expected {expected})")
+
+
+def check_seed(spec: Any) -> None:
+    """``spec.seed`` must be a non-negative integer: numpy's ``SeedSequence`` refuses others,
+    and only when the first episode is seeded — after a run folder is made."""
+    if spec.seed < 0:
+        raise bad_value("seed", spec.seed, "an integer >= 0: numpy seeds are non-negative")

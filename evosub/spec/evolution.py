@@ -20,7 +20,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 from typing import Any, Literal
 
-from evosub.errors import SpecValueError, bad_value, check_counts
+from evosub.errors import SpecValueError, bad_value, check_counts, check_seed
 from evosub.evolution import make_selection
 from evosub.evolution.variation import check_crossover, check_mutations
 from evosub.genomes import MAX_BITS
@@ -253,8 +253,7 @@ class EvolutionSpec:
                                  f"{self.genome.encoding})")
         check_counts(self, ("population", "trials", "batch"))
         check_counts(self, ("generations",), low=0)
-        if self.seed < 0:
-            raise bad_value("seed", self.seed, "an integer >= 0: numpy seeds are non-negative")
+        check_seed(self)
         if self.generations < 0:
             raise bad_value("generations", self.generations, ">= 0")
         if not 0 <= self.elitism <= self.population:

@@ -16,7 +16,7 @@ from pathlib import Path
 import yaml
 
 from evosub.arbitration import Controller
-from evosub.errors import Source, SpecError, SpecValueError, bad_value, check_counts
+from evosub.errors import Source, SpecError, SpecValueError, bad_value, check_counts, check_seed
 from evosub.spec.architecture import ArchitectureSpec, build_controller, check_architecture
 from evosub.spec.evolution import (
     EvolutionSpec,
@@ -79,8 +79,7 @@ class EpisodeSpec:
         check_counts(self, ("steps", "epochs", "trials"))
         if self.control_dt is not None and not self.control_dt > 0:
             raise bad_value("control_dt", self.control_dt, "> 0")
-        if self.seed < 0:
-            raise bad_value("seed", self.seed, "an integer >= 0: numpy seeds are non-negative")
+        check_seed(self)
         if self.trial_steps is not None:
             if len(self.trial_steps) != self.trials:
                 raise SpecValueError("trial_steps", f"got {len(self.trial_steps)} lengths "

@@ -34,7 +34,7 @@ from typing import Literal
 
 import yaml
 
-from evosub.errors import MAX_COUNT, Source, bad_value
+from evosub.errors import MAX_COUNT, Source, bad_value, check_seed
 from evosub.spec.evolution import ESPSpec, TaskSpec
 from evosub.spec.fleets import load_fleet
 from evosub.spec.overrides import load_with_overrides
@@ -81,6 +81,7 @@ class FleetEpisodeSpec:
     def __post_init__(self) -> None:
         if not 1 <= self.steps <= 10**6:
             raise bad_value("steps", self.steps, "an integer from 1 to 1000000")
+        check_seed(self)
 
 
 @dataclass(frozen=True)
@@ -95,6 +96,7 @@ class FleetEvolutionSpec:
         for key in ("generations", "batch"):
             if not 1 <= getattr(self, key) <= MAX_COUNT:
                 raise bad_value(key, getattr(self, key), f"an integer from 1 to {MAX_COUNT}")
+        check_seed(self)
 
 
 @dataclass(frozen=True)

@@ -162,3 +162,20 @@ def test_a_team_without_teammates_and_a_missing_world_are_refused(tmp_path):
                           timeout=120)
     assert done.returncode == 2 and done.stderr.count("\n") == 1, done.stderr
     assert ":2: fleet: no fleet world 'office_nowhere'" in done.stderr
+
+
+@pytest.mark.parametrize("section", ["episode", "evolution"])
+def test_a_negative_seed_is_refused_before_any_run(tmp_path, section):
+    """Found by the fuzz sweep's evolve pass: ``evolution.seed: -1`` was accepted, and the
+    run then ended in numpy's traceback when it seeded its first trial."""
+    text = (ROOT / "experiments" / "esp_fleet_mutualism.yaml").read_text()
+    line = next(x for x in text.splitlines() if x.startswith(f"{section}:"))
+    assert "seed: 0" in line
+    path = tmp_path / "esp_fleet_mutualism.yaml"
+    path.write_text(text.replace(line, line.replace("seed: 0", "seed: -1")))
+    out = tmp_path / "run"
+    done = subprocess.run([*EVOSUB, "evolve", str(path), "--out", str(out)],
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 2 and done.stderr.count("\n") == 1, done.stderr
+    assert f"{section}.seed: got -1 (expected an integer >= 0" in done.stderr
+    assert "Traceback" not in done.stderr and not out.exists()
