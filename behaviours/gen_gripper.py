@@ -43,20 +43,27 @@ class _Reacher(PhaseMachine):
         self.approach_steps, self.move_steps = int(approach_steps), int(move_steps)
         self.speed, self.back_speed, self.tol = float(speed), float(back_speed), float(tol)
 
+    def _held(self, inputs: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
+        """What a machine's start condition reads: the class, the barrier, the arm and the
+        fingers (all ``idle`` needs, without the steering :meth:`_sense` adds)."""
+        gs = inputs["gripper_state"]
+        return {
+            "cls": inputs[self.class_channel],
+            "barrier": inputs["barrier"][:, 0] > 0.5,
+            "arm": gs[:, 0],
+            "fingers": gs[:, 1],
+        }
+
     def _sense(self, inputs: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
         ir = inputs["ir"]
         prox = ir[:, FRONT].max(axis=1)
         front = ir.copy()
         front[:, 6:] = 0.0  # steer on what is ahead, not on the rear sensors
         bearing, _ = population_vector(front)
-        gs = inputs["gripper_state"]
         return {
-            "cls": inputs[self.class_channel],
-            "barrier": inputs["barrier"][:, 0] > 0.5,
+            **self._held(inputs),
             "detected": prox >= self.detect,
             "arrived": (prox >= self.near) | (self.timer >= self.approach_steps),
-            "arm": gs[:, 0],
-            "fingers": gs[:, 1],
             "steer": steer(bearing, self.speed),
             "late": self.timer >= self.move_steps,
         }
@@ -139,7 +146,7 @@ class GraspFSM(_Reacher):
         machine that stood still."""
         if not self.idle_when_unneeded:
             return None
-        start, in_place = self._starts(self._sense(inputs))
+        start, in_place = self._starts(self._held(inputs))
         return ((self.phase == 0) & ~start & ~in_place) | (self.phase == 6)
 
     def __call__(self, inputs: Mapping[str, np.ndarray], control: np.ndarray) -> GeneratorOutput:
@@ -230,7 +237,7 @@ class ReleaseFSM(_Reacher):
         §1.5.1, and has an object to drop only when one is held)."""
         if not self.idle_when_unneeded:
             return None
-        return (self.phase == 0) & ~self._start(self._sense(inputs))
+        return (self.phase == 0) & ~self._start(self._held(inputs))
 
     def __call__(self, inputs: Mapping[str, np.ndarray], control: np.ndarray) -> GeneratorOutput:
         """One transition, then the phase's commands."""
