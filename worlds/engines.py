@@ -54,9 +54,10 @@ def world_batch(engine: str, batch: int) -> int:
     return min(batch, ENGINE_MAX_BATCH.get(engine, batch))
 
 FLEET_ENGINES: Registry[Any] = Registry(
-    "fleet engine", {"kinematic": "evosub.worlds.kinematic.fleet_world:FleetWorld"})
-"""The engines that run a fleet world (:mod:`evosub.worlds.fleet`): the kinematic one only,
-so far — its pybullet counterpart is not built."""
+    "fleet engine", {"kinematic": "evosub.worlds.kinematic.fleet_world:FleetWorld",
+                     "pybullet": "evosub.worlds.fleet_bullet:BulletFleetWorld"})
+"""The engines that run a fleet world (:mod:`evosub.worlds.fleet`): the kinematic one to
+evolve in, pybullet (walls as boxes, robots as cylinders, rays) to validate and replay."""
 
 
 def unknown_engine(name: str) -> str:
@@ -107,7 +108,8 @@ def make_world(spec: WorldSpec, batch: int = 1, engine: str = DEFAULT_ENGINE) ->
         return PoleWorld(spec, batch)
     if isinstance(spec, FleetScene):
         if engine not in FLEET_ENGINES:
-            raise ValueError(f"a fleet world runs on the kinematic engine only (got {engine!r})")
+            raise ValueError(f"a fleet world runs on {' or '.join(sorted(FLEET_ENGINES))} "
+                             f"(got {engine!r})")
         fleet: World = FLEET_ENGINES.resolve(engine)(spec, batch)
         return fleet
     cls = ENGINES.resolve(engine)

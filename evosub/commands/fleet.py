@@ -25,6 +25,7 @@ from evosub.plots.fleet_runs import fleet_fitness_png, fleet_gif
 from evosub.run.fleet_esp import evolve_fleet, load_run_fleet, network, play, resume_fleet
 from evosub.run.folder import RunFolder
 from evosub.spec.fleet_experiment import declares_fleet, load_fleet_experiment
+from evosub.worlds.engines import FLEET_ENGINES
 
 EXIT_INTERRUPTED = 130
 
@@ -99,10 +100,15 @@ def fleet_plot(run: Path, out: Path | None = None) -> Path:
 
 
 def fleet_replay(run: Path, out: Path, seed: int | None = None, steps: int | None = None,
-                 gif: bool = True) -> list[Path]:
-    """One trial of the run's champions (each robot's best network of the last generation)."""
+                 gif: bool = True, engine: str | None = None) -> list[Path]:
+    """One trial of the run's champions (each robot's best network of the last generation),
+    on ``engine`` (default: the run's ``episode.engine``)."""
     experiment = load_run_fleet(RunFolder(run))
     spec = experiment.spec
+    engine = spec.episode.engine if engine is None else engine
+    if engine not in FLEET_ENGINES:
+        raise SpecError("--engine", 0, "", f"a fleet run replays on "
+                        f"{' or '.join(sorted(FLEET_ENGINES))} (got {engine!r})")
     record = json.loads((run / "champions.json").read_text(encoding="utf-8"))
     n = len(experiment.scene.robots)
     genes = np.zeros((1, n, len(record["robots"][0]["genes"])))
@@ -111,14 +117,15 @@ def fleet_replay(run: Path, out: Path, seed: int | None = None, steps: int | Non
     seed = spec.episode.seed if seed is None else seed
     steps = spec.episode.steps if steps is None else steps
     result = play(experiment.scene, spec.task.name, spec.task.params, steps, genes,
-                  [np.random.SeedSequence([seed, 2**32 - 7])], network(experiment), record=True)
+                  [np.random.SeedSequence([seed, 2**32 - 7])], network(experiment), record=True,
+                  engine=engine)
     assert result.poses is not None and result.active is not None and result.living is not None
     poses, alive = result.poses[:, 0], result.living[:, 0]
     fitness = " ".join(f"{f:.2f}" for f in result.fitness[0])
     files = [plot_fleet(experiment.scene, poses, result.alive[0], out / "trajectories.png",
                         result.active[-1, 0], None,
                         title=f"{spec.name}: the champions of generation {record['generation']}"
-                              f", one trial of {len(poses) - 1} steps; "
+                              f", one trial of {len(poses) - 1} steps on {engine}; "
                               f"{int(result.alive[0].sum())} of {n} alive (hollow: wrecks); "
                               f"fitness {fitness}")]
     if gif:

@@ -150,7 +150,8 @@ def run_replay(args: argparse.Namespace) -> int:
     """``evosub replay DIR``: the champion of a run folder, in its stage's world."""
     if is_fleet_run(args.file):
         out = Path(args.out) if args.out else Path(args.file) / "replay"
-        for f in fleet_replay(Path(args.file), out, args.seed, args.steps, args.gif):
+        for f in fleet_replay(Path(args.file), out, args.seed, args.steps, args.gif,
+                              getattr(args, "engine", None)):
             print(f"  wrote {f}")
         return 0
     champion = load_champion(args.file)

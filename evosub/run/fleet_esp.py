@@ -52,6 +52,7 @@ from evosub.spec.fleet_experiment import (
     fleet_path,
 )
 from evosub.spec.overrides import load_with_overrides
+from evosub.worlds.engines import make_world, world_batch
 from evosub.worlds.fleet import ACTUATORS, CHANNELS, FleetScene
 from evosub.worlds.kinematic.fleet_world import FleetWorld
 from evosub.worlds.tasks import task_class
@@ -99,15 +100,17 @@ class Trials:
 
 def play(scene: FleetScene, task_name: str, task_params: dict[str, Any], steps: int,
          params: np.ndarray, seeds: list[np.random.SeedSequence], net: ESPGenerator,
-         world: FleetWorld | None = None, record: bool = False) -> Trials:
-    """Trials ``params (B, R, n_params)`` (robot axis in scene order) from ``seeds``.
+         world: FleetWorld | None = None, record: bool = False,
+         engine: str = "kinematic") -> Trials:
+    """Trials ``params (B, R, n_params)`` (robot axis in scene order) from ``seeds``, in
+    ``world`` or, without one, in a world of their own on ``engine``.
 
     A trial ends when its steps are up or every robot of it is dead (nothing can change a score
     then); a batch ends when all its trials have.
     """
     b, r, _ = params.shape
     own = world is None
-    world = FleetWorld(scene, b) if world is None else world
+    world = fleet_world(scene, b, engine) if world is None else world
     try:
         net.set_params(params.reshape(b * r, -1))
         task = task_class(task_name)(**task_params, life=steps)
@@ -135,6 +138,13 @@ def play(scene: FleetScene, task_name: str, task_params: dict[str, Any], steps: 
     if not record:
         return Trials(fitness, alive)
     return Trials(fitness, alive, np.stack(poses), np.stack(active), np.stack(living))
+
+
+def fleet_world(scene: FleetScene, batch: int, engine: str) -> FleetWorld:
+    """``batch`` entries of ``scene`` on ``engine`` (every fleet engine is a FleetWorld)."""
+    world = make_world(scene, batch, engine)
+    assert isinstance(world, FleetWorld)
+    return world
 
 
 def trial_seeds(seed: int, generation: int, trials: range) -> list[np.random.SeedSequence]:
@@ -222,12 +232,17 @@ class FleetRun:
     def run(self) -> None:
         spec, ex = self.spec, self.experiment
         n = self.group.n_networks
-        batch = min(spec.evolution.batch, n)
-        with FleetWorld(ex.scene, batch) as world:
-            tail = None if n % batch == 0 else FleetWorld(ex.scene, n % batch)
-            while self.generation < spec.evolution.generations:
-                self._generation(world, tail)
-                self.write_files()
+        engine = spec.episode.engine
+        batch = world_batch(engine, min(spec.evolution.batch, n))
+        with fleet_world(ex.scene, batch, engine) as world:
+            tail = None if n % batch == 0 else fleet_world(ex.scene, n % batch, engine)
+            try:
+                while self.generation < spec.evolution.generations:
+                    self._generation(world, tail)
+                    self.write_files()
+            finally:  # a pybullet world holds clients: release the tail's too
+                if tail is not None:
+                    tail.close()
         self.folder.remove_partial_writes()
         self.folder.mark_finished(self.generation)
 

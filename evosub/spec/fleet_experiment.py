@@ -40,6 +40,7 @@ from evosub.spec.fleets import load_fleet
 from evosub.spec.overrides import load_with_overrides
 from evosub.spec.reader import compose, read_text, to_plain
 from evosub.spec.smoke import SMOKE_STEPS, smoke_enabled
+from evosub.worlds.engines import FLEET_ENGINES
 from evosub.worlds.fleet import FleetScene
 
 FLEETS = Path(str(resources.files("evosub.worlds.fleets")))
@@ -73,15 +74,19 @@ class FleetNetworkSpec:
 
 @dataclass(frozen=True)
 class FleetEpisodeSpec:
-    """A trial: ``steps`` control steps (the paper: 7,500), seeds from ``seed``."""
+    """A trial: ``steps`` control steps (the paper: 7,500), seeds from ``seed``, on ``engine``
+    (``kinematic`` to evolve in; ``pybullet`` to check what it evolved: docs/fleet.md)."""
 
     steps: int = 7500
     seed: int = 0
+    engine: str = "kinematic"
 
     def __post_init__(self) -> None:
         if not 1 <= self.steps <= 10**6:
             raise bad_value("steps", self.steps, "an integer from 1 to 1000000")
         check_seed(self)
+        if self.engine not in FLEET_ENGINES:
+            raise bad_value("engine", self.engine, " or ".join(sorted(FLEET_ENGINES)))
 
 
 @dataclass(frozen=True)

@@ -116,16 +116,7 @@ class FleetWorld:
         """One control step, one compiled call (:func:`~evosub.worlds.kinematic.fleet.
         fleet_step`): the strongest steering and throttle outputs pick the commands; the memory
         outputs, capped, are the next ``memory`` readings."""
-        given = []
-        for name, width in ACTUATORS.items():
-            if name not in commands:
-                raise ValueError(f"missing command {name!r} (actuators: "
-                                 f"{', '.join(ACTUATORS)})")
-            value = np.ascontiguousarray(commands[name], dtype=float)
-            if value.shape != (self.batch, self.n_robots, width):
-                raise ValueError(f"{name} must be {(self.batch, self.n_robots, width)}, got "
-                                 f"{value.shape}")
-            given.append(value)
+        given = self._given(commands)
         v, out = self._v, self._out
         fleet_step(self._pose, self._vel, self._alive, self._memory, *given, v.memory_cap,
                    self._bot, self._turns, self._speeds, v.response, v.radius,
@@ -137,6 +128,21 @@ class FleetWorld:
                    out["opponent_waypoints"], self._hidden)
         self.steps += 1
         return self._readings()
+
+    def _given(self, commands: Mapping[str, np.ndarray]) -> list[np.ndarray]:
+        """The commands of :data:`ACTUATORS`, in its order, checked for their shapes (every
+        engine of a fleet world takes the same)."""
+        given = []
+        for name, width in ACTUATORS.items():
+            if name not in commands:
+                raise ValueError(f"missing command {name!r} (actuators: "
+                                 f"{', '.join(ACTUATORS)})")
+            value = np.ascontiguousarray(commands[name], dtype=float)
+            if value.shape != (self.batch, self.n_robots, width):
+                raise ValueError(f"{name} must be {(self.batch, self.n_robots, width)}, got "
+                                 f"{value.shape}")
+            given.append(value)
+        return given
 
     def _sense(self) -> dict[str, np.ndarray]:
         v, out = self._v, self._out
