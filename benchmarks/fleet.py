@@ -1,8 +1,9 @@
 """Steps per CPU-second of the eight-robot office world (the ESP robots paper's set-up) on the
-kinematic engine, at batch 64, 32 and 1 (CPU time, ``time.process_time``: the machine is
-shared, and wall time would count the other processes' turns).
+kinematic engine, at batch 64, 32 and 1, and on pybullet at batch 32 and 1 (CPU time,
+``time.process_time``: the machine is shared, and wall time would count the other processes'
+turns).
 
-    python benchmarks/fleet.py [--steps 400] [--scene worlds/fleets/office_avoid.yaml]
+    python benchmarks/fleet.py [--steps 400] [--bullet-steps 100] [--scene FLEET.yaml]
 
 The robots are driven by a hand-set wall avoider (turn away from a close side, slow down when
 the way ahead is short) so that most live through the run — a world of
@@ -21,16 +22,18 @@ from pathlib import Path
 import numpy as np
 
 from evosub.spec.fleets import load_fleet
+from evosub.worlds.engines import make_world
 from evosub.worlds.kinematic.fleet_world import FleetWorld
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def measure(scene_path: Path, batch: int, steps: int, seed: int = 0) -> tuple[float, float]:
+def measure(scene_path: Path, batch: int, steps: int, seed: int = 0,
+            engine: str = "kinematic") -> tuple[float, float]:
     """``(entry steps per second, fraction alive at the end)``."""
     scene, _ = load_fleet(scene_path)
     rng = np.random.default_rng(seed)
-    with FleetWorld(scene, batch) as world:
+    with make_world(scene, batch, engine) as world:
         obs = world.reset(list(range(batch)))
         world.step(avoider(obs, rng))  # compile
         obs = world.reset(list(range(batch)))
@@ -61,16 +64,22 @@ def avoider(obs: dict[str, np.ndarray], rng: np.random.Generator) -> dict[str, n
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=400)
+    parser.add_argument("--bullet-steps", type=int, default=100,
+                        help="steps of the pybullet rows (batch 1: four times as many)")
     parser.add_argument("--scene", type=Path,
                         default=ROOT / "worlds" / "fleets" / "office_avoid.yaml")
     parser.add_argument("--plot", type=Path, default=None,
                         help="also draw entry 0 of a batch-1 run of --steps steps here")
     args = parser.parse_args()
     print(f"load average before: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
-    for batch in (64, 32, 1):
-        rate, alive = measure(args.scene, batch, args.steps if batch > 1 else 4 * args.steps)
-        print(f"batch {batch:3d}: {rate:9.0f} world steps/CPU-s = {8 * rate:9.0f} robot "
-              f"steps/CPU-s (one core; {alive:.0%} of robots alive at the end)")
+    runs = [("kinematic", b, args.steps if b > 1 else 4 * args.steps) for b in (64, 32, 1)]
+    runs += [("pybullet", b, args.bullet_steps if b > 1 else 4 * args.bullet_steps)
+             for b in (32, 1)]
+    for engine, batch, steps in runs:
+        rate, alive = measure(args.scene, batch, steps, engine=engine)
+        print(f"{engine:9s} batch {batch:3d}: {rate:9.0f} world steps/CPU-s = {8 * rate:9.0f} "
+              f"robot steps/CPU-s (one core; {steps} steps; {alive:.0%} of robots alive at "
+              "the end)")
     print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     if args.plot is not None:
         draw(args.scene, args.steps, args.plot)

@@ -47,6 +47,16 @@ RAY_START = 1e-4
 """A beam starts this far (m) outside its own robot's cylinder (which it must not see). The
 disc of a living or dead robot overlaps nothing, so the stretch skipped holds no wall or
 robot unless one is within 0.1 mm of the rim."""
+WALL_MARGIN = 1e-6
+"""The wall boxes' collision margin (m). Bullet rounds a box's corners by its margin, 1 mm by
+default: a robot's disc then cleared a cell corner the kinematic engine's exact disc test
+hits (by 0.34 mm, in the first champion replay compared), and a beam could slip past one.
+At 1 µm contacts and beams agree with the grid to about a micrometre; 0 would break the ray
+tests (they miss the box). The cylinders keep the default: at 1 µm their ray tests fail."""
+REFINE = 0.05
+"""A beam that hit is cast again from this far (m) before its hit to this far beyond: Bullet's
+ray cast against a convex shape iterates to a tolerance relative to the ray's length (an 8 m
+beam read up to 1 mm short of a face); over 10 cm it is within a few micrometres."""
 MARGIN = 0.01
 """Slack (m) around a step's swept box when asking which wall boxes it could touch."""
 
@@ -74,7 +84,9 @@ def build_fleet_client(scene: FleetScene, n_robots: int) -> tuple[int, set[int],
     for x, y, sx, sy in [*grid.boxes(), *frame]:
         if (sx, sy) not in shapes:
             shapes[(sx, sy)] = _box_shape(cid, sx, sy)
-        walls.add(_scene_body(cid, shapes[(sx, sy)], -1, (x, y, HEIGHT / 2)))
+        uid = _scene_body(cid, shapes[(sx, sy)], -1, (x, y, HEIGHT / 2))
+        pb.changeDynamics(uid, -1, collisionMargin=WALL_MARGIN, physicsClientId=cid)
+        walls.add(uid)
     disc = pb.createCollisionShape(pb.GEOM_CYLINDER, radius=scene.vehicle.radius,
                                    height=HEIGHT, physicsClientId=cid)
     robots = []
@@ -273,6 +285,19 @@ class BulletFleetWorld(FleetWorld):
         hits = pb.rayTestBatch(frm.tolist(), to.tolist(), physicsClientId=cid)
         laser = np.array([start + f * (v.laser_range - start) if uid >= 0 else v.laser_range
                           for uid, _, f, *_ in hits])
+        hit = np.flatnonzero([uid >= 0 for uid, *_ in hits])
+        if len(hit):  # again over the last few cm: the cast's error grows with its length
+            lo = np.maximum(laser[hit] - REFINE, start)
+            hi = np.minimum(laser[hit] + REFINE, v.laser_range)
+            ch, sh, zh = c[hit], s[hit], np.full(len(hit), z)
+            again = pb.rayTestBatch(
+                np.stack([x[hit] + lo * ch, y[hit] + lo * sh, zh], 1).tolist(),
+                np.stack([x[hit] + hi * ch, y[hit] + hi * sh, zh], 1).tolist(),
+                physicsClientId=cid)
+            # a miss, or a hit at its very start (it began within Bullet's ~1 mm tolerance of
+            # the surface: a ray nearly along a wall), keeps the first cast's reading
+            fine = np.array([f if uid >= 0 and f > 0 else np.nan for uid, _, f, *_ in again])
+            laser[hit] = np.where(np.isnan(fine), laser[hit], lo + fine * (hi - lo))
         self._out["laser"][p] = laser.reshape(self.n_robots, len(BEAMS))
         ka, kz = np.nonzero(want_rr)
         kr, kw = np.nonzero(want_rw)

@@ -23,10 +23,19 @@ def plot_fleet(scene: FleetScene, poses: np.ndarray, alive: np.ndarray, path: st
                title: str = "") -> Path:
     """Draw one entry's episode: ``poses (T, robots, 3)``, ``alive (robots,)`` at the end,
     the waypoints' final ``active`` and ``visits`` ``(waypoints,)``."""
-    grid = scene.grid.grid
-    x0, y0, x1, y1 = grid.bounds
+    x0, y0, x1, y1 = scene.grid.grid.bounds
     width = 12.0
     fig, ax = plt.subplots(figsize=(width, width * (y1 - y0) / (x1 - x0) + 0.6))
+    draw_fleet(ax, scene, poses, alive, active, visits, title)
+    return save_figure(fig, path)
+
+
+def draw_fleet(ax: plt.Axes, scene: FleetScene, poses: np.ndarray, alive: np.ndarray,
+               active: np.ndarray | None = None, visits: np.ndarray | None = None,
+               title: str = "") -> None:
+    """:func:`plot_fleet` into ``ax`` (several episodes side by side: one figure)."""
+    grid = scene.grid.grid
+    x0, y0, x1, y1 = grid.bounds
     ax.imshow(grid.solid, origin="lower", extent=(x0, x1, y0, y1), cmap="Greys", vmin=0,
               vmax=1.6, interpolation="nearest")
     n_wp = len(scene.waypoints)
@@ -54,4 +63,3 @@ def plot_fleet(scene: FleetScene, poses: np.ndarray, alive: np.ndarray, path: st
     ax.set_ylabel("y (m)")
     ax.set_title(title or f"{scene.name}: {int(alive.sum())} of {len(alive)} robots alive "
                           "(hollow: wrecks; discs drawn 3x the robots' size)", fontsize=10)
-    return save_figure(fig, path)

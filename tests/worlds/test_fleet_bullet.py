@@ -6,13 +6,17 @@ rays in pybullet. Tolerances, and why:
 
 - poses and speeds: 1e-9 m — the motion is the same float64 arithmetic in both, up to the
   last bit of a sine or cosine (numba's libm, numpy's own);
-- range beams: 1 mm — pybullet's boxes carry a 1 mm collision margin that rounds their
-  corners, and its rays are single precision (a beam read 1.0 mm long at a box corner in the
-  office: tests below and docs/fleet.md);
+- range beams: 1 mm where they end on a wall (pybullet's ray cast iterates to a tolerance
+  that grows with the ray's length, so a beam that hit is cast again over its last 10 cm and
+  then agrees to micrometres — but for a ray nearly along a wall, which keeps the first
+  cast's reading, ~0.1 mm off); where they end on a robot, within 2 mm of its rim (a ray at a
+  cylinder stops up to ~1.3 mm outside it); a beam that grazes a robot's rim within 2 mm is
+  not compared (one engine sees the robot, the other the wall behind), at most 2 % of them;
 - sector readings: 1e-9 m — the distances are numpy's in both; only whether a line of sight
   is clear comes from pybullet, and that is a yes or no;
-- deaths: the same step — contacts are exact to well under a millimetre (the margin), and
-  a hop is at most half a cell long, so a crash is found at the same hop.
+- deaths: the same step — the wall boxes' collision margin is 1 µm, so a disc's contact with
+  a box agrees with the kinematic engine's disc-and-cell test to about a micrometre (with
+  Bullet's default 1 mm margin a corner let a robot through that the grid stopped).
 """
 
 from __future__ import annotations
@@ -53,16 +57,6 @@ def beam_ends(poses: np.ndarray, laser: np.ndarray) -> tuple[np.ndarray, np.ndar
     return poses[..., 0:1] + laser * np.cos(angle), poses[..., 1:2] + laser * np.sin(angle)
 
 
-def at_corner(ends: tuple[np.ndarray, np.ndarray], scene, tol: float = 2e-3) -> np.ndarray:
-    """Which beams end within ``tol`` of a corner of one of the wall boxes."""
-    boxes = np.array(scene.grid.grid.boxes())
-    corners = np.concatenate([boxes[:, :2] + boxes[:, 2:] * [sx, sy] / 2
-                              for sx in (-1, 1) for sy in (-1, 1)])
-    dx = ends[0][..., None] - corners[:, 0]
-    dy = ends[1][..., None] - corners[:, 1]
-    return (np.hypot(dx, dy) < tol).any(axis=-1)
-
-
 def rim_gap(ends: tuple[np.ndarray, np.ndarray], poses: np.ndarray) -> np.ndarray:
     """``[p, k, beam, j]``: how far each beam's end is from robot ``j``'s rim (0.2 m)."""
     dx = ends[0][:, :, :, None] - poses[:, None, None, :, 0]
@@ -70,7 +64,7 @@ def rim_gap(ends: tuple[np.ndarray, np.ndarray], poses: np.ndarray) -> np.ndarra
     return np.abs(np.hypot(dx, dy) - 0.2)
 
 
-def grazing(poses: np.ndarray, tol: float = 1e-3) -> np.ndarray:
+def grazing(poses: np.ndarray, tol: float = 2e-3) -> np.ndarray:
     """Which beams pass within ``tol`` of another robot's rim: one engine may see that robot
     and the other the wall behind."""
     angle = poses[..., 2:3] + np.radians(np.arange(-90.0, 91.0, 30.0))
@@ -81,18 +75,14 @@ def grazing(poses: np.ndarray, tol: float = 1e-3) -> np.ndarray:
     return ((along > 0) & (np.abs(perp - 0.2) < tol)).any(axis=3)
 
 
-def assert_readings_agree(a: dict, b: dict, poses: np.ndarray, scene) -> None:
-    """The beams within 1 mm where they meet a wall's face; where they meet a robot, their
-    ends within 1 mm of its rim (pybullet casts a ray at a cylinder iteratively, to ~0.7 mm
-    of the rim: along a ray that grazes it, that is up to a centimetre). Not compared: a beam
-    that ends at a box's corner (its 1 mm margin rounds it off, so a ray may slip past) or
-    grazes a robot's rim — at most 2 % of them. The sectors to 1e-9 m."""
+def assert_readings_agree(a: dict, b: dict, poses: np.ndarray) -> None:
+    """The tolerances of the module docstring."""
     assert a.keys() == b.keys() == CHANNELS.keys()
     ends = beam_ends(poses, a["laser"])
     robot = rim_gap(ends, poses) < 1e-6  # [p, k, beam, j]: the kinematic beam ends on j
     rim = np.where(robot, rim_gap(beam_ends(poses, b["laser"]), poses), 0.0).max(axis=3)
-    off = np.where(robot.any(axis=3), rim > 1e-3, np.abs(a["laser"] - b["laser"]) > 1e-3)
-    excused = at_corner(ends, scene) | grazing(poses)
+    off = np.where(robot.any(axis=3), rim > 2e-3, np.abs(a["laser"] - b["laser"]) > 1e-3)
+    excused = grazing(poses)
     assert excused.mean() <= 0.02
     off &= ~excused
     assert not off.any(), (np.argwhere(off), a["laser"][off], b["laser"][off])
@@ -118,7 +108,7 @@ def test_beams_and_sectors_agree_at_fixed_poses(tmp_path):
     kin, bul = worlds(scene)
     with kin, bul:
         a, b = kin.reset([0]), bul.reset([0])
-    assert_readings_agree(a, b, kin.poses(), scene)
+    assert_readings_agree(a, b, kin.poses())
     # the block hides red robot 1 (x 15) from red robot 0 (x 5): both engines see no teammate
     # ahead though one is 10 m away; the greens above and below the block are seen
     assert a["team_robots"][0, 0, 0] == b["team_robots"][0, 0, 0] == 24.0
@@ -138,7 +128,7 @@ def test_readings_agree_from_random_start_poses(tmp_path):
     with kin, bul:
         a, b = kin.reset(list(range(6))), bul.reset(list(range(6)))
         np.testing.assert_array_equal(kin.poses(), bul.poses())  # one start-pose drawing
-    assert_readings_agree(a, b, kin.poses(), scene)
+    assert_readings_agree(a, b, kin.poses())
 
 
 def test_an_open_loop_drive_in_free_space_gives_the_same_trajectory(tmp_path):
@@ -155,7 +145,7 @@ def test_an_open_loop_drive_in_free_space_gives_the_same_trajectory(tmp_path):
             drive = {name: rng.normal(size=(2, 3, w)) for name, w in ACTUATORS.items()}
             a, b = kin.step(drive), bul.step(drive)
             np.testing.assert_allclose(kin.poses(), bul.poses(), rtol=0, atol=1e-9)
-            assert_readings_agree(a, b, kin.poses(), scene)
+            assert_readings_agree(a, b, kin.poses())
         assert kin.events()["alive"].all() and bul.events()["alive"].all()
         assert np.hypot(*(kin.poses() - start)[..., :2].T).min() > 1.0  # they did move
 
@@ -210,7 +200,7 @@ def test_deaths_and_waypoints_agree_over_a_scripted_episode(tmp_path):
             for name, value in kin.waypoints().items():
                 np.testing.assert_array_equal(value, bul.waypoints()[name], err_msg=name)
             np.testing.assert_allclose(kin.poses(), bul.poses(), rtol=0, atol=1e-9)
-            assert_readings_agree(a, b, kin.poses(), scene)
+            assert_readings_agree(a, b, kin.poses())
             reached += int(ek["reached"].sum())
         alive = kin.events()["alive"]
     assert 0 < alive.sum() < alive.size and reached > 0  # the episode did test both
