@@ -108,7 +108,8 @@ def figure(run: str, experiment: FleetExperiment, out: dict[str, Trials], path: 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--runs", nargs="+", default=["avoid", "waypoints", "team_waypoints"])
+    parser.add_argument("--runs", nargs="+", default=["avoid", "avoid_crash0.1", "waypoints",
+                                                          "team_waypoints"])
     parser.add_argument("--seeds", type=int, default=20)
     parser.add_argument("--out", type=Path, default=RESULTS / "engines")
     args = parser.parse_args()
@@ -120,11 +121,15 @@ def main() -> None:
         rows.append(row)
         print(json.dumps(row))
         print(f"  wrote {figure(run, experiment, out, args.out / f'{run}_engines.png')}")
+    table = args.out / "engines.csv"  # other runs' rows stay
+    if table.is_file():
+        with table.open(newline="", encoding="utf-8") as f:
+            rows = [r for r in csv.DictReader(f) if r["run"] not in args.runs] + rows
     buf = io.StringIO()
-    writer = csv.DictWriter(buf, fieldnames=list(rows[0]), lineterminator="\n")
+    writer = csv.DictWriter(buf, fieldnames=list(rows[-1]), lineterminator="\n")
     writer.writeheader()
     writer.writerows(rows)
-    print(f"  wrote {write_text(args.out / 'engines.csv', buf.getvalue())}")
+    print(f"  wrote {write_text(table, buf.getvalue())}")
 
 
 if __name__ == "__main__":

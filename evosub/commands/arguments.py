@@ -179,7 +179,8 @@ def add_commands(sub: Any, handlers: Mapping[str, Handler]) -> None:
                    help="which epoch of the episode to play (its reward side; default 0)")
     p.add_argument("--gif", action="store_true", help="also write episode.gif")
     p.add_argument("--engine", default=None,
-                   help="engine to replay on (default pybullet, the physics reference)")
+                   help="engine to replay on (default pybullet, the physics reference; "
+                        "a fleet run: its episode.engine)")
     p.add_argument(
         "--trace",
         action="store_true",
