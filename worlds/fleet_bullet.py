@@ -56,7 +56,9 @@ tests (they miss the box). The cylinders keep the default: at 1 µm their ray te
 REFINE = 0.05
 """A beam that hit is cast again from this far (m) before its hit to this far beyond: Bullet's
 ray cast against a convex shape iterates to a tolerance relative to the ray's length (an 8 m
-beam read up to 1 mm short of a face); over 10 cm it is within a few micrometres."""
+beam read up to 1 mm short of a face); over 10 cm it is within a few micrometres. A ray
+nearly along a wall cannot start its second cast clear of it (Bullet reports a hit at once)
+and keeps the first reading."""
 MARGIN = 0.01
 """Slack (m) around a step's swept box when asking which wall boxes it could touch."""
 
@@ -115,7 +117,9 @@ class BulletFleetWorld(FleetWorld):
 
     # -- motion ---------------------------------------------------------------------------
     def step(self, commands: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
-        """One control step: the kinematic engine's motor model and hops, pybullet's
+        """One control step: the kinematic engine's motor model and hops (``_move_entry``'s
+        arithmetic restated over the batch in numpy, operation for operation, so free paths
+        agree to the last bit of a cosine: tests/worlds/test_fleet_bullet.py), pybullet's
         contacts, then waypoints (the kinematic engine's routine) and pybullet's sensing."""
         steering, throttle, memory_out = self._given(commands)
         alive, v = self._alive, self._v
