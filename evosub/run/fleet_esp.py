@@ -295,10 +295,12 @@ class FleetRun:
 
 
 def portable(experiment: FleetExperiment) -> FleetExperimentSpec:
-    """The spec with its fleet world (and any ``continue_from``) as absolute paths, so that it
-    loads from the run folder."""
+    """The spec with a fleet world file (and any ``continue_from``) as absolute paths, so that
+    it loads from the run folder. A stock world keeps its name: it loads from the installed
+    package wherever the run folder goes (an absolute path to a checkout would not)."""
     spec = experiment.spec
-    world = str(fleet_path(spec.fleet, experiment.path.parent))
+    stock = not spec.fleet.endswith((".yaml", ".yml"))
+    world = spec.fleet if stock else str(fleet_path(spec.fleet, experiment.path.parent))
     cont = None if spec.continue_from is None else str(Path(spec.continue_from).resolve())
     return replace(spec, fleet=world, continue_from=cont)
 

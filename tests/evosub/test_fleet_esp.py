@@ -179,3 +179,16 @@ def test_a_negative_seed_is_refused_before_any_run(tmp_path, section):
     assert done.returncode == 2 and done.stderr.count("\n") == 1, done.stderr
     assert f"{section}.seed: got -1 (expected an integer >= 0" in done.stderr
     assert "Traceback" not in done.stderr and not out.exists()
+
+
+def test_a_run_folder_spec_names_a_stock_fleet_world_and_pins_a_file_to_its_path(tmp_path):
+    from evosub.run.fleet_esp import portable
+
+    own = load_fleet_experiment(experiment_file(tmp_path))
+    assert portable(own).fleet == str((tmp_path / "fleet.yaml").resolve())
+    stock = tmp_path / "stock.yaml"
+    roles = "".join(f"  r{i}: {{robot: {i}}}\n" for i in range(8))
+    stock.write_text("name: stock\nfleet: office_avoid\ntask: {name: fleet_waypoints}\n"
+                     f"episode: {{steps: 30, seed: 3}}\nroles:\n{roles}"
+                     "esp: {population: 6, trials: 2}\nevolution: {generations: 2, seed: 1}\n")
+    assert portable(load_fleet_experiment(stock)).fleet == "office_avoid"

@@ -1,5 +1,5 @@
 name: esp_fleet_avoid
-fleet: /work/wt-r8/worlds/fleets/office_avoid.yaml
+fleet: office_avoid
 roles:
   robot_1: {robot: 0, outsiders: own}
   robot_2: {robot: 1, outsiders: own}

@@ -1,5 +1,5 @@
 name: esp_fleet_mutualism
-fleet: /work/wt-r8/worlds/fleets/office_mutualism.yaml
+fleet: office_mutualism
 roles:
   robot_1: {robot: 0, outsiders: team}
   robot_2: {robot: 1, outsiders: team}

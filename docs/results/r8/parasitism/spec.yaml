@@ -1,5 +1,5 @@
 name: esp_fleet_parasitism
-fleet: /work/wt-r8/worlds/fleets/office_parasitism.yaml
+fleet: office_parasitism
 roles:
   robot_1: {robot: 0, outsiders: team}
   robot_2: {robot: 1, outsiders: team}

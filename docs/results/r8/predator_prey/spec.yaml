@@ -1,5 +1,5 @@
 name: esp_fleet_predator_prey
-fleet: /work/wt-r8/worlds/fleets/office_predator_prey.yaml
+fleet: office_predator_prey
 roles:
   robot_1: {robot: 0, outsiders: team}
   robot_2: {robot: 1, outsiders: team}

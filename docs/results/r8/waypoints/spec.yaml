@@ -1,5 +1,5 @@
 name: esp_fleet_waypoints
-fleet: /work/wt-r8/worlds/fleets/office_waypoints.yaml
+fleet: office_waypoints
 roles:
   robot_1: {robot: 0, outsiders: team}
   robot_2: {robot: 1, outsiders: team}
