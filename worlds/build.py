@@ -57,7 +57,7 @@ def _shade(rgb) -> float:
     return float(np.mean(rgb))
 
 
-def _scene_body(cid: int, shape: int, visual: int, position, yaw: float = 0.0) -> int:
+def scene_body(cid: int, shape: int, visual: int, position, yaw: float = 0.0) -> int:
     orientation = pb.getQuaternionFromEuler((0.0, 0.0, yaw))
     uid = pb.createMultiBody(
         0.0,
@@ -87,7 +87,7 @@ def _build_walls(cid: int, scene: SceneSpec, brightness: dict[int, float]) -> No
         half = (length / 2 + arena.wall_thickness / 2, arena.wall_thickness / 2, h / 2)
         shape, visual = _box(cid, half, arena.colour)
         yaw = float(np.arctan2(by - ay, bx - ax))
-        uid = _scene_body(cid, shape, visual, ((ax + bx) / 2, (ay + by) / 2, h / 2), yaw)
+        uid = scene_body(cid, shape, visual, ((ax + bx) / 2, (ay + by) / 2, h / 2), yaw)
         brightness[uid] = _shade(arena.colour)
 
 
@@ -108,7 +108,7 @@ def _build_obstacles(cid: int, scene: SceneSpec, brightness: dict[int, float]) -
                 physicsClientId=cid,
             )
         position = (*ob.position, ob.height / 2)
-        uid = _scene_body(cid, shape, visual, position, float(np.radians(ob.yaw)))
+        uid = scene_body(cid, shape, visual, position, float(np.radians(ob.yaw)))
         brightness[uid] = _shade(ob.colour)
 
 
@@ -195,7 +195,7 @@ def build_client(scene: SceneSpec) -> Client:
     floor_visual = pb.createVisualShape(
         pb.GEOM_BOX, halfExtents=(5.0, 5.0, 0.0001), rgbaColor=FLOOR_COLOUR, physicsClientId=cid
     )
-    _scene_body(cid, plane, floor_visual, (0.0, 0.0, 0.0))
+    scene_body(cid, plane, floor_visual, (0.0, 0.0, 0.0))
     brightness: dict[int, float] = {}
     _build_walls(cid, scene, brightness)
     _build_obstacles(cid, scene, brightness)

@@ -35,7 +35,7 @@ import numpy as np
 
 from evosub.robots.body import ALL_GROUPS, SCENE_GROUP, robot_group
 from evosub.robots.physics import pb
-from evosub.worlds.build import _scene_body
+from evosub.worlds.build import scene_body
 from evosub.worlds.fleet import FleetScene
 from evosub.worlds.kinematic.fleet import BTOP, SPEED, TURN, fleet_waypoints
 from evosub.worlds.kinematic.fleet_world import BEAMS, SECTORS, FleetWorld
@@ -86,7 +86,7 @@ def build_fleet_client(scene: FleetScene, n_robots: int) -> tuple[int, set[int],
     for x, y, sx, sy in [*grid.boxes(), *frame]:
         if (sx, sy) not in shapes:
             shapes[(sx, sy)] = _box_shape(cid, sx, sy)
-        uid = _scene_body(cid, shapes[(sx, sy)], -1, (x, y, HEIGHT / 2))
+        uid = scene_body(cid, shapes[(sx, sy)], -1, (x, y, HEIGHT / 2))
         pb.changeDynamics(uid, -1, collisionMargin=WALL_MARGIN, physicsClientId=cid)
         walls.add(uid)
     disc = pb.createCollisionShape(pb.GEOM_CYLINDER, radius=scene.vehicle.radius,
