@@ -68,6 +68,7 @@ class IdentifyLearner(PhaseMachine):
         keep_lowered: bool = False,
         scale_to_near: bool = False,
         idle_when_clear: bool = False,
+        idle_when_holding: bool = False,
     ) -> None:
         super().__init__()
         self.inputs = ("ir", "barrier", "gripper_state")
@@ -88,6 +89,8 @@ class IdentifyLearner(PhaseMachine):
         self.scale_to_near = bool(scale_to_near)
         # ``idle_when_clear``: nothing in front, nothing to do (``idle``, below)
         self.idle_when_clear = bool(idle_when_clear)
+        # ``idle_when_holding``: the barrier already on, nothing to explore (``idle``, below)
+        self.idle_when_holding = bool(idle_when_holding)
         self.drives = {"wheels": 2, "gripper": 2}
         self.signals = {"object_class": 2, "performance": 1}
         self.lr = float(learning_rate)
@@ -143,16 +146,30 @@ class IdentifyLearner(PhaseMachine):
         return self.window.mean
 
     def idle(self, inputs: Mapping[str, np.ndarray]) -> np.ndarray | None:
-        """``(P,)`` bool, with ``idle_when_clear``: not exploring and nothing in front.
+        """``(P,)`` bool: not exploring, and (``idle_when_clear``) nothing in front or
+        (``idle_when_holding``) the optical barrier already on.
 
         "If some sensors are active, it formulates a hypothesis" (§1.5.1): with none active
         it has nothing to do, and an activation network that rated it highest there gave the
         wheels to a machine that stood still (85 actions in one life; random stage-2 genes
-        did so in most lives). """
-        if not self.idle_when_clear:
+        did so in most lives).
+
+        "The signal coming from the optical barrier (off or on) is used to provide the
+        reinforcement value": with the barrier already on — an object held, or left between
+        the fingers by a probe — a probe can learn nothing (every wall would read
+        graspable), and with an object held its open fingers drop it wherever the robot
+        stands. Evolved stage-2 genes did exactly that: they carried each object to the next
+        wall and let identify's probe drop it there, so that release, the module the chapter
+        gives the drop to, never drove (docs/results/README.md "R2"). Idle, identify still
+        emits its class, which is what release reads to recognise the wall. """
+        if not (self.idle_when_clear or self.idle_when_holding):
             return None
-        clear = inputs["ir"][:, FRONT].max(axis=1) < self.detect
-        return (self.phase == IDLE) & clear
+        nothing = np.zeros(self.phase.shape, dtype=bool)
+        clear = nothing
+        if self.idle_when_clear:
+            clear = inputs["ir"][:, FRONT].max(axis=1) < self.detect
+        holding = inputs["barrier"][:, 0] > 0.5 if self.idle_when_holding else nothing
+        return (self.phase == IDLE) & (clear | holding)
 
     @property
     def done(self) -> np.ndarray:

@@ -56,9 +56,12 @@ architecture:
       # outside per life 0.68 -> 1.24, 100 episodes). keep_lowered: a probe that finds the
       # barrier on leaves the arm down, and grasp (close_on_barrier) closes on the object
       # at once instead of lowering and backing onto it again. Both choices, see the module.
+      # idle_when_holding: with the barrier already on a probe learns nothing, and with an
+      # object held its open fingers drop it; evolved genes let identify drop every object
+      # at the next wall, release never driving (docs/results/README.md "R2").
       config: {near: 0.8, speed: 0.3, back_speed: 0.2, lower_steps: 4, probe_steps: 4,
                hypothesis_near: true, scale_to_near: true, keep_lowered: true,
-               idle_when_clear: true}
+               idle_when_clear: true, idle_when_holding: true}
       # Active where something is in front and nothing is held (ir[8], barrier, previous
       # activation, bias). With the preset's IR weights (6 each) a wall lighting all six
       # front sensors beat the barrier's -8: a robot carrying an object explored the wall,

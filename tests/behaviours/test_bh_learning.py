@@ -192,3 +192,31 @@ def test_identify_with_idle_when_clear_stays_inactive_with_nothing_in_front():
         level = m.compute_activation(obs)
         assert level[1] > 0.9  # something to explore: active either way
         assert (level[0] < 0.1) == flag  # nothing in front: idle with the hook only
+
+
+def test_identify_with_idle_when_holding_never_probes_with_an_object_held():
+    """Holding an object before a wall, an always-on identify opens its fingers to probe and
+    drops the object where it stands; with the hook it stays idle, the object stays held,
+    and it still tells release that the thing in front is a wall."""
+    from test_bh_gripper import Bench
+
+    for flag in (True, False):
+        m = IDENTIFY(activation_params=[0.0] * 10 + [10.0], near=0.5, idle_when_holding=flag)
+        m.reset(1)
+        m.generator.import_state({"weights": np.r_[np.zeros(8), -5.0]})  # says "wall"
+        bench = Bench(1, d=0.07, arm=0.0, fingers=1.0, barrier=True)  # arm up, object held
+        phases, levels = [], []
+        for _ in range(20):
+            obs = {k: v for k, v in bench.obs([0.0, 0.0]).items() if k in m.channels}
+            level, cmd, sig = m.step(obs)
+            active = (level > 0.5)[:, None]  # the gripper holds its command where inactive
+            bench.apply(np.where(active, cmd["wheels"], 0.0),
+                        np.where(active, cmd["gripper"], bench.state), grasp=False)
+            phases.append(m.generator.phase_names()[0])
+            levels.append(level[0])
+        if flag:
+            assert set(phases) == {"idle"} and max(levels) < 0.1
+            assert bench.barrier.all() and bench.state[0].tolist() == [0.0, 1.0]
+            assert sig["identify.object_class"][0, 1] > 0.9  # the wall, for release
+        else:  # the probe lowers the arm and opens the fingers: the object is dropped
+            assert "probe" in phases and not bench.barrier.any()
