@@ -17,13 +17,15 @@ sample of them all. Run as a script for a shard of the sweep, one JSON line per 
 ``--evolve`` goes one step further for every experiment ``validate`` accepts: it runs ``evosub
 evolve`` on it at the smoke budget (``EVOSUB_SMOKE=1``: one generation, 20-step trials), because
 a file ``validate`` calls valid must also run — an ``evolve`` that then fails, or refuses what
-``validate`` accepted, is a check that ran too late.
+``validate`` accepted, is a check that ran too late; so is a run that ends but counted a NaN or
+infinite fitness in its ``metrics.csv``.
 """
 
 from __future__ import annotations
 
 import argparse
 import contextlib
+import csv
 import io
 import json
 import os
@@ -157,6 +159,21 @@ def judge_evolve(got: Answer) -> str | None:
     return None
 
 
+def nonfinite_rows(run: Path) -> list[str]:
+    """The metrics rows of a finished run (``metrics.csv``, or each role's) that counted a NaN or
+    infinite fitness, or whose best or mean is not finite: a run that exits 0 can still have scored
+    garbage, and a value ``validate`` let through is then the likeliest cause."""
+    bad = []
+    for path in sorted(run.rglob("metrics.csv")):
+        with path.open(encoding="utf-8") as f:
+            for row in csv.DictReader(f):
+                count = row.get("nonfinite") or "0"
+                values = [(row.get(k) or "0").lower() for k in ("best", "mean")]
+                if count != "0" or {"nan", "inf", "-inf"} & set(values):
+                    bad.append(f"{path.relative_to(run)}: {row}")
+    return bad
+
+
 def warm_up() -> None:
     """Validate every shipped file once in this process, so the modules ``validate`` needs are
     loaded before the forks: each child then runs the code as it was when the sweep started,
@@ -186,6 +203,10 @@ def sweep(shard: int, shards: int, out: Path, tmp: Path, first: int = 0,
             if evolve and outcome == "ok":
                 got = answer([str(path)], EVOLVE_TIMEOUT, evolve_out=str(tmp / f"run{i}"))
                 outcome = judge_evolve(got) or ("evolved" if got.code == 0 else "ok")
+                bad = nonfinite_rows(tmp / f"run{i}") if outcome == "evolved" else []
+                if bad:
+                    outcome = "evolved with non-finite fitness"
+                    got = Answer(got.code, got.stderr + "\n".join(bad[:3]), got.seconds)
                 shutil.rmtree(tmp / f"run{i}", ignore_errors=True)
             counts[outcome] = counts.get(outcome, 0) + 1
             log.write(json.dumps({"i": i, "id": variant.id, "must_refuse": variant.must_refuse,
