@@ -97,8 +97,14 @@ def check_keyword_types(func: Callable[..., Any], params: Mapping[str, Any], wha
     handed to a constructor (``shared_motor: 7``, ``rate: lots``) is refused naming what belongs,
     not taken as truthy or failing later as ``could not convert string to float``.
 
+    An ``int`` keyword is a count — hidden neurons, steps, a window, bits, a tournament's size —
+    so it is also one from 0 to :data:`MAX_COUNT`: a constructor given ``n_hidden: -1`` builds
+    without complaint, and the run then fails on every evaluation with a shape error. (A class
+    whose integer may be negative annotates it otherwise and checks it itself.)
+
     Raises:
-        TypeError: ``WHAT: NAME is VALUE (expected …)``.
+        TypeError: ``WHAT: NAME is VALUE (expected …)``, a value of the wrong type.
+        ValueError: the same, an ``int`` below 0 or above :data:`MAX_COUNT`.
     """
     signature = inspect.signature(func).parameters
     for name, value in params.items():
@@ -119,6 +125,9 @@ def check_keyword_types(func: Callable[..., Any], params: Mapping[str, Any], wha
             ok = isinstance(value, numbers.Real) and not flag
         if not ok:
             raise TypeError(f"{what}: {name} is {value!r} (expected {_ANNOTATED[kind]})")
+        if kind == "int" and not 0 <= value <= MAX_COUNT:
+            raise ValueError(f"{what}: {name} is {value!r} (expected an integer from 0 to "
+                             f"{MAX_COUNT})")
 
 
 def bad_value(field_name: str, value: object, expected: str) -> SpecValueError:
