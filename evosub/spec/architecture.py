@@ -192,6 +192,10 @@ def _checked_module(
         module.generator.gene_spec()  # gene ranges from the config (a CTRNN's tau_range …)
     except ChannelError as exc:
         raise source.error(where, str(exc)) from None
+    except MemoryError as exc:  # a count in range whose networks no machine holds
+        raise source.error((*where, "config") if spec.config else where,
+                           f"bad value: the module's networks do not fit in memory: {exc} "
+                           "(expected sizes such as n_hidden this machine can hold)") from None
     except UnknownNameError as exc:  # a generator class no registry has (a LookupError)
         raise source.error((*where, "config") if spec.config else where, str(exc)) from None
     except CONFIG_ERRORS as exc:

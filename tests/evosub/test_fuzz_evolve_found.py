@@ -45,3 +45,18 @@ def test_a_negative_count_in_a_generator_config_is_refused_before_any_run(varian
     for command in ("validate", "evolve"):
         assert NEGATIVE_COUNTS[variant_id] in _refused(path, out, command)
     assert not out.exists()
+
+
+def test_a_network_too_large_for_memory_is_one_line_not_a_traceback(tmp_path):
+    """``n_hidden: 10000000`` is a count in range, and the CTRNN's constructor then asked numpy
+    for 728 TiB: validate ended in ``_ArrayMemoryError``'s traceback (found by the fuzz helper,
+    by hand)."""
+    variant = next(v for v in all_variants()
+                   if v.id == "ctrnn_line:-1 at architecture.modules.0.config.generator.config"
+                             ".n_hidden")
+    path = place(variant, tmp_path / "variant")
+    text = path.read_text()
+    path.write_text(text.replace("n_hidden: -1", "n_hidden: 10000000"))
+    assert "n_hidden: 10000000" in path.read_text()
+    assert "do not fit in memory: Unable to allocate" in _refused(path, tmp_path / "run",
+                                                                  "validate")
