@@ -26,7 +26,7 @@ FOLDERS = {
     "evosub.arbitration": "arbitration", "evosub.evolution": "evolution",
     "evosub.robots": "robots", "evosub.worlds": "worlds", "evosub.spec": "spec",
     "evosub.plots": "plots", "evosub.run": "run", "evosub.commands": "commands",
-    "evosub.adapters": "adapters", "evosub.cli": "cli",
+    "evosub.adapters": "adapters", "evosub.cli": "cli", "evosub.accel": "accel",
 }
 SOURCES = {
     "leaves": ["evosub/errors.py", "evosub/registry.py", "evosub/files.py",
@@ -35,6 +35,7 @@ SOURCES = {
     "evolution": ["evolution"], "robots": ["robots"], "worlds": ["worlds"],
     "spec": ["evosub/spec"], "plots": ["evosub/plots"], "run": ["evosub/run"],
     "commands": ["evosub/commands"], "adapters": ["evosub/adapters"], "cli": ["evosub/cli.py"],
+    "accel": ["accel"],
 }
 RUNTIME = {"leaves", "genomes", "behaviours", "arbitration", "evolution"}
 # What each folder may import, of evosub's folders and of the heavy third-party libraries.
@@ -48,7 +49,9 @@ MAY_IMPORT = {
     "worlds": {"leaves", "robots", "numpy", "pybullet", "numba", "imageio"},
     "spec": RUNTIME | {"robots", "worlds", "numpy", "yaml"},
     "plots": RUNTIME | {"robots", "worlds", "numpy", "networkx", "matplotlib", "imageio"},
-    "run": RUNTIME | {"robots", "worlds", "spec", "plots", "numpy"},
+    # The compiled control step: the one place outside worlds/ that numba is imported.
+    "accel": RUNTIME | {"numpy", "numba"},
+    "run": RUNTIME | {"robots", "worlds", "spec", "plots", "accel", "numpy"},
     "commands": RUNTIME | {"robots", "worlds", "spec", "plots", "run", "numpy", "yaml",
                            "pybullet", "tqdm"},
     # Each adapter is the one place its library is imported (docs/architecture.md).

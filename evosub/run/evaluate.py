@@ -25,6 +25,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from evosub.accel import accelerate
 from evosub.run.failures import stop_if_all_failed
 from evosub.run.setup import EvalSetup, episode_seed, install
 from evosub.worlds.behaviour import Behaviour, BehaviourMeter
@@ -80,6 +81,8 @@ class ChunkEvaluator:
         self._world: World | None = None
         self._world_index = -1
         self._controller: Controller | None = None
+        self._fast: Policy | None = None  # the controller's compiled step, or itself
+        self._fast_of: Controller | None = None
         self._bounds = [
             arena_bounds(w.arena.segments()) if isinstance(w, SceneSpec) else None
             for w in setup.training_worlds
@@ -107,10 +110,14 @@ class ChunkEvaluator:
         return self.setup.task.build(life=self.setup.plan.steps)
 
     def policy(self, controller: Controller) -> Policy:
-        """The controller, with the actuators its signals drive (the cart's force) added."""
+        """The controller — stepped by the compiled step when it is made of the modules that
+        step knows (:mod:`evosub.accel`; the same numbers as its numpy step) — with the
+        actuators its signals drive (the cart's force) added."""
+        if self._fast is None or self._fast_of is not controller:
+            self._fast, self._fast_of = accelerate(controller), controller
         if not self.setup.signals:
-            return controller
-        return SignalActuators(controller, self.setup.signals)
+            return self._fast
+        return SignalActuators(self._fast, self.setup.signals)
 
     def fitness_for_seeds(
         self, genes: np.ndarray, seeds: list, epochs: list[int] | None = None,
