@@ -46,7 +46,7 @@ reference: install
 
 lint: install
 	$(BIN)/ruff check .
-	$(BIN)/mypy evosub behaviours arbitration genomes evolution robots worlds
+	$(BIN)/mypy evosub behaviours arbitration genomes evolution robots worlds accel
 
 clean:
 	rm -rf $(VENV) runs build *.egg-info .pytest_cache

@@ -6,25 +6,34 @@ wrapper steps the same controller with three numba calls and four numpy ones
 (:mod:`evosub.accel.kernels`) and gives the same numbers: commands, activations, winners,
 signals, and every state it leaves behind.
 
-There is one controller and one copy of its state. The kernels read and write the
-controller's own arrays — its modules' levels, control and lock flags and non-finite counts,
-its time slices, its last commands and signals, the avoid learner's weights, window, switch and
-random stream — and the wrapper hands everything else (``reset``, ``set_parameters``, ``info``,
-``nonfinite``, export and import of learned state, …) to the controller itself. So the numpy
-:meth:`~evosub.arbitration.Controller.step` can take over at any step, and a run does not
-depend on which of the two stepped it (``tests/accel/test_compiled.py`` holds them equal).
+There is one controller and one copy of its state. Before its first step (and whenever
+something else replaced one of them: a reset to a new batch size, a numpy step) the wrapper
+moves the controller's per-entry state arrays — its modules' levels, control and lock flags
+and non-finite counts, its time slices and last commands, the avoid learner's proximity,
+reinforcement, action, window and switch, random keys and counters — into a few blocks and
+points the objects' attributes at rows of them, so the kernels read and write the controller's
+own state through a handful of arguments. Everything else (``reset``, ``set_parameters``,
+``info``, ``nonfinite``, export and import of learned state, …) is the controller's. So the
+numpy :meth:`~evosub.arbitration.Controller.step` can take over at any step, and a run does
+not depend on which of the two stepped it (``tests/accel/test_compiled.py`` holds them equal).
 """
 
 from __future__ import annotations
 
+import operator
 from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
 
-from evosub.accel.kernels import A_WHEELS, decide, networks, sample
-from evosub.accel.plan import make_plan, unsupported
+from evosub.accel.kernels import decide, networks, sample
+from evosub.accel.plan import MAX_CHANNELS, make_plan, unsupported
 from evosub.arbitration import Controller, StepInfo
+
+
+def _fits(array: np.ndarray, width: int) -> bool:
+    """A channel the kernels take as it is: float64 ``(P, width)``."""
+    return array.dtype == np.float64 and array.ndim == 2 and array.shape[1] == width
 
 
 def accelerate(controller: Any) -> Any:
@@ -53,11 +62,18 @@ class CompiledController:
         self.plan = make_plan(controller)
         self._mods = controller.modules
         self._gen = None if self.plan.avoid < 0 else self._mods[self.plan.avoid].generator
-        self._sensors = tuple(controller.sensors)
+        self._sensors = frozenset(controller.sensors)
+        self._signal_names = frozenset(controller.signal_widths)
         self._batch = -1
         self._params: list[np.ndarray] = []
         self._links: np.ndarray | None = None
-        self._views: dict[str, tuple[np.ndarray, tuple[np.ndarray, ...]]] = {}
+        # (owner, attribute, the row view it must still be) of every bound state array
+        self._owners: list[Any] = []
+        self._names: list[str] = []
+        self._bound: list[np.ndarray] = []
+        self._bound_batch = -1
+        self._last_dict: dict[str, np.ndarray] = {}
+        self._blocks: dict[str, np.ndarray] = {}
 
     def __getattr__(self, name: str) -> Any:
         return getattr(self.controller, name)
@@ -71,14 +87,14 @@ class CompiledController:
         """The controller's :meth:`~evosub.arbitration.Controller.reset`."""
         self.controller.reset(mask, rng, scope)
 
-    # ------------------------------------------------------------------ tables
+    # ------------------------------------------------------------------ tables and state
     def _tables(self, p: int) -> None:
-        """Activation weights ``(M, P, N)`` and links ``(P, M, M)``, rebuilt when the
+        """Activation weights ``(M, P, N)`` and link bit sets ``(P, M)``, rebuilt when the
         controller's parameters or batch changed (an install: once per chunk)."""
         params = [m.network.params for m in self._mods]
         links = self.controller.links
         if (p == self._batch and links is self._links
-                and all(a is b for a, b in zip(params, self._params, strict=True))):
+                and all(map(operator.is_, params, self._params))):
             return
         n_mod, n_max = self.plan.cols.shape
         self._w = np.zeros((n_mod, p, n_max))
@@ -90,34 +106,67 @@ class CompiledController:
             self._w_self[i] = w[:, n]
             self._bias[i] = w[:, -1]
         lk = np.broadcast_to(np.asarray(links).astype(bool), (p, n_mod, n_mod))
-        self._lk = np.ascontiguousarray(lk & ~np.eye(n_mod, dtype=bool))
+        lk = lk & ~np.eye(n_mod, dtype=bool)  # nonzero inhibits; never itself
+        self._lk = (lk.astype(np.int64) << np.arange(n_mod, dtype=np.int64)).sum(axis=2)
         self._batch, self._params, self._links = p, params, links
         self._args = np.empty((n_mod, p))
         self._light = np.zeros((2, p))
         self._logits = np.empty((p, 4))
         self._rows = np.empty(p, dtype=np.int64)
-        if self._gen is None:  # the kernels' avoid arguments, never read
-            self._none = (np.zeros((0, 4, 9)), np.zeros(0, dtype=np.int64), np.zeros((0, 9)),
-                          np.zeros((0, 4)), np.zeros(0), np.zeros(0, dtype=bool),
-                          np.zeros((0, 1)), np.zeros(0, dtype=np.int64),
-                          np.zeros(0, dtype=np.int64), np.zeros(0, dtype=bool),
-                          np.zeros(0, dtype=np.uint64), np.zeros(0, dtype=np.uint64),
-                          np.zeros((4, 4)), np.zeros((4, 4)))
+        self._x = np.empty((p, self.plan.width))
+        self._dummy = np.zeros((p, 1))
 
-    def _block(self, key: str, arrays: list[np.ndarray]) -> np.ndarray:
-        """``np.stack(arrays)``, or the block they are rows of already (the last step's)."""
-        cached = self._views.get(key)
-        if cached is not None and all(a is v for a, v in zip(arrays, cached[1], strict=True)):
-            return cached[0]
-        block = np.stack(arrays)
-        self._views[key] = (block, tuple(block))
-        return block
+    def _places(self) -> list[tuple[str, list[tuple[Any, str]]]]:
+        """Each state block and the ``(owner, attribute)`` of its rows, in row order."""
+        ctl, mods, gen = self.controller, self._mods, self._gen
+        slices = ctl._slices
+        flags = [(m, "in_control") for m in mods] + [(m, "locked") for m in mods]
+        counts = [(m, "nonfinite") for m in mods]
+        avoid_f: list[tuple[Any, str]] = []
+        streams: list[tuple[Any, str]] = []
+        if gen is not None:
+            flags += [(gen, "_pending"), (gen.switch, "learning")]
+            counts += [(gen, "action"), (gen.window, "pos"), (gen.window, "count")]
+            avoid_f = [(gen, "_prox"), (gen, "reinforcement")]
+            streams = [(gen.random, "keys"), (gen.random, "counter")]
+        return [("level", [(m, "level") for m in mods]), ("flags", flags),
+                ("counts", counts), ("avoid_f", avoid_f), ("streams", streams),
+                ("slices", [(slices, "holder"), (slices, "held")]),
+                ("last", [(ctl._last, r) for r in ctl.resources])]
 
-    def _adopt(self, key: str, block: np.ndarray) -> tuple[np.ndarray, ...]:
-        """Rows of ``block`` as views, remembered so the next step finds them."""
-        rows = tuple(block)
-        self._views[key] = (block, rows)
-        return rows
+    def _bind(self, p: int) -> None:
+        """Move the controller's state arrays into blocks and point it at their rows."""
+        self._owners, self._names, self._bound = [], [], []
+        blocks: dict[str, np.ndarray] = {}
+        for key, places in self._places():
+            arrays = [o[a] if isinstance(o, dict) else getattr(o, a) for o, a in places]
+            if key == "flags":  # the learner's rows follow the modules' (absent: zeros)
+                arrays += [np.zeros(p, dtype=bool)] * (2 * len(self._mods) + 2 - len(arrays))
+            elif key == "counts":
+                arrays += [np.zeros(p, dtype=np.int64)] * (len(self._mods) + 3 - len(arrays))
+            elif key == "avoid_f" and not arrays:
+                arrays = [np.zeros(p)] * 2
+            elif key == "streams" and not arrays:
+                arrays = [np.zeros(p, dtype=np.uint64)] * 2
+            block = np.ascontiguousarray(np.stack(arrays))
+            blocks[key] = block
+            for (owner, attr), row in zip(places, block, strict=False):
+                if isinstance(owner, dict):
+                    owner[attr] = row
+                else:
+                    setattr(owner, attr, row)
+                    self._owners.append(owner)
+                    self._names.append(attr)
+                    self._bound.append(row)
+        self._blocks = blocks
+        self._last_dict = self.controller._last
+        self._bound_batch = p
+
+    def _is_bound(self, p: int) -> bool:
+        """Every state array is still the row of a block it was bound to."""
+        return (p == self._bound_batch and self.controller._last is self._last_dict
+                and all(map(operator.is_, map(getattr, self._owners, self._names),
+                            self._bound)))
 
     # ------------------------------------------------------------------ stepping
     def step(self, obs: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
@@ -126,75 +175,53 @@ class CompiledController:
         ctl = self.controller
         p = ctl.batch_size
         plan = self.plan
-        if p == 0 or any(s not in obs for s in self._sensors):
+        if p == 0 or not obs.keys() >= self._sensors:
             return ctl.step(obs)  # its error
-        channels = {**obs, **ctl._signals}
-        x = np.concatenate([channels[c] for c in plan.channels], axis=1)
-        if x.dtype != np.float64 or x.shape != (p, plan.width):
+        sig = ctl._signals
+        chans = [sig[c] if c in self._signal_names else obs[c] for c in plan.channels]
+        if not all(map(_fits, chans, plan.widths)) or any(a.shape[0] != p for a in chans):
             return ctl.step(obs)  # not what the kernels are built for
         self._tables(p)
-        mods = self._mods
-        prev = self._block("level", [m.level for m in mods])
-        with np.errstate(all="ignore"):
-            networks(x, plan.cols, plan.ints, self._w, self._w_self, self._bias, prev,
-                     plan.light_cols, plan.vectors, self._args, self._light)
-            th = np.tanh(self._args)
-            bearing = np.arctan2(self._light[1], self._light[0])
-        n_mod, n_res = len(mods), len(ctl.resources)
-        levels = np.empty((n_mod, p))
+        if not self._is_bound(p):
+            self._bind(p)
+        b = self._blocks
+        level = b["level"]
+        chans += [self._dummy] * (MAX_CHANNELS - len(chans))
+        x = self._x
+        networks(*chans, plan.starts, x, plan.cols, plan.ints, self._w, self._w_self,
+                 self._bias, level, plan.light_cols, plan.vectors, self._args, self._light)
+        # numpy's own tanh and arctan2 (kernels docstring); neither warns, whatever the input
+        th = np.tanh(self._args)
+        bearing = np.arctan2(self._light[1], self._light[0])
+        n_mod, n_res = len(self._mods), len(ctl.resources)
         levels_pm = np.empty((p, n_mod))
-        active = np.empty((p, n_mod), dtype=bool)
-        suppressed = np.empty((p, n_mod), dtype=bool)
-        fresh = np.empty((p, n_res), dtype=np.int64)
-        winners = np.empty((p, n_res), dtype=np.int64)
-        control = np.empty((n_mod, p), dtype=bool)
-        locked = np.empty((n_mod, p), dtype=bool)
-        commands = np.empty((n_res, p, 2))
-        last = self._block("last", [ctl._last[r] for r in ctl.resources])
-        nonfinite = self._block("nonfinite", [m.nonfinite for m in mods])
-        for m, counts in zip(mods, self._views["nonfinite"][1], strict=True):
-            m.nonfinite = counts  # counted in place, in the block the kernel writes
-        prev_control = self._block("control", [m.in_control for m in mods])
-        prev_locked = self._block("locked", [m.locked for m in mods])
-        slices = ctl._slices
+        info_b = np.empty((2, p, n_mod), dtype=bool)
+        info_i = np.empty((2, p, n_res), dtype=np.int64)
+        signal = np.empty((p, 1))
         gen = self._gen
-        signal = np.zeros((p, 1))
         if gen is None:
-            (weights, action, feats, policy, prox, pending, buf, pos, count, learning,
-             keys, counter, r_target, p_target) = self._none
-            reinforcement = np.zeros(0)
+            weights, feats, policy, buf = self._none(p)
         else:
-            weights, action, feats, policy = gen.weights, gen.action, gen._x, gen._pi
-            prox, pending, learning = gen._prox, gen._pending, gen.switch.learning
-            buf, pos, count = gen.window.buf, gen.window.pos, gen.window.count
-            keys, counter = gen.random.keys, gen.random.counter
-            r_target, p_target = gen._reward_target, gen._penalty_target
-            reinforcement = np.empty(p)
+            weights, feats, policy, buf = gen.weights, gen._x, gen._pi, gen.window.buf
         n_rows = decide(
-            x, th, self._light, bearing, plan.ints, plan.floats, plan.battery_col,
-            plan.floor_col, plan.ir_cols, ctl.threshold, self._lk, ctl.drives, plan.hold,
-            plan.low, plan.high, prev_control, prev_locked, nonfinite, slices.holder,
-            slices.held, last, levels, levels_pm, active, suppressed, fresh, winners, control,
-            locked, commands, plan.av, plan.ai, r_target, p_target, weights, action,
-            reinforcement, feats, policy, prox, pending, buf, pos, count, learning, counter,
-            signal, self._logits, self._rows,
+            x, th, self._light, bearing, plan.ints, plan.floats, plan.gi, plan.gf,
+            plan.ir_cols, self._lk, ctl.drives, plan.res, level, b["flags"], b["counts"],
+            b["avoid_f"], b["slices"], b["last"], weights, feats, policy, buf, b["streams"],
+            plan.targets, levels_pm, info_b, info_i, signal, self._logits, self._rows,
         )
-        if n_rows:
-            with np.errstate(all="ignore"):
-                e = np.exp(self._logits[:n_rows])
-            assert gen is not None  # only the avoid learner has rows
-            sample(e, self._rows, n_rows, keys, counter, gen.table, action, policy, commands,
-                   int(plan.ai[A_WHEELS]), plan.low, plan.high)
-        for m, lv, c, lk in zip(mods, self._adopt("level", levels),
-                                self._adopt("control", control),
-                                self._adopt("locked", locked), strict=True):
-            m.level, m.in_control, m.locked = lv, c, lk
+        if n_rows:  # exp cannot warn: the logits are shifted to at most 0
+            sample(np.exp(self._logits[:n_rows]), self._rows, n_rows, b["streams"],
+                   plan.table, b["counts"], policy, b["last"], plan.gi, plan.res)
         if gen is not None:
-            gen.reinforcement = reinforcement
-        cmd = dict(zip(ctl.resources, self._adopt("last", commands), strict=True))
-        signals = dict.fromkeys(plan.signals, signal)
-        ctl._last = cmd
+            signals = {plan.signals[0]: signal}
+        else:
+            signals = {}
         ctl._signals = signals
+        active = info_b[0]
         ctl._prev_active = active
-        ctl.info = StepInfo(levels_pm, active, suppressed, fresh, winners, signals)
-        return {r: c.copy() for r, c in cmd.items()}
+        ctl.info = StepInfo(levels_pm, active, info_b[1], info_i[0], info_i[1], signals)
+        return {r: c.copy() for r, c in self._last_dict.items()}
+
+    def _none(self, p: int) -> tuple[np.ndarray, ...]:
+        """The kernels' avoid-learner arguments for a controller without one (never read)."""
+        return np.zeros((p, 4, 9)), np.zeros((p, 9)), np.zeros((p, 4)), np.zeros((p, 1))

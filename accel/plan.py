@@ -17,16 +17,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from evosub.accel.kernels import (
-    A_BETA,
-    A_HAS_PAUSE,
-    A_LOW,
-    A_LR,
-    A_LR_PENALTY,
-    A_MODE,
-    A_PAUSE,
-    A_PROXIMITY_SUM,
-    A_RESUME,
-    A_WHEELS,
     AVOID,
     F_FULL,
     F_GAIN,
@@ -36,6 +26,19 @@ from evosub.accel.kernels import (
     F_SPEED,
     F_TURN_SPEED,
     FREEZE,
+    G_BATTERY,
+    G_BETA,
+    G_FLOOR,
+    G_HAS_PAUSE,
+    G_LOW,
+    G_LR,
+    G_LR_PENALTY,
+    G_MODE,
+    G_PAUSE,
+    G_PROXIMITY_SUM,
+    G_RESUME,
+    G_THRESHOLD,
+    G_WHEELS,
     K_DRIVES,
     K_EXCLUSIVE,
     K_KIND,
@@ -49,7 +52,6 @@ from evosub.accel.kernels import (
 from evosub.arbitration import Controller
 from evosub.behaviours import RESOURCES, AvoidLearner, FreezeGenerator, Module
 from evosub.behaviours.activation import ActivationNetwork
-from evosub.behaviours.channels import parse_channel
 from evosub.behaviours.gen_motion import LightFollowerGenerator, StraightGenerator
 
 KINDS = {StraightGenerator: STRAIGHT, LightFollowerGenerator: LIGHT, FreezeGenerator: FREEZE,
@@ -58,6 +60,9 @@ KINDS = {StraightGenerator: STRAIGHT, LightFollowerGenerator: LIGHT, FreezeGener
 
 MODES = {"on": 0, "off": 1, "auto": 2}
 
+MAX_CHANNELS = 6
+"""Channels the kernels take as separate arguments (:func:`~evosub.accel.kernels.networks`)."""
+
 
 @dataclass(frozen=True, eq=False)
 class Plan:
@@ -65,35 +70,39 @@ class Plan:
 
     Attributes:
         channels: The channels laid side by side in the step's input block, in order.
+        widths: Their widths.
+        starts: ``(len(channels),)`` the first column of each in the block.
         width: Columns of that block.
         cols: ``(M, N)`` the block's columns each activation network reads.
         ints: ``(M, 7)`` module integers (:mod:`evosub.accel.kernels` ``K_*``).
         floats: ``(M, 7)`` module floats (``F_*``).
         ir_cols, light_cols: The block's ``ir`` and ``light`` columns (empty if unread).
-        battery_col, floor_col: Columns of ``battery[0]`` and ``floor[0]`` (0 if unread).
         vectors: ``(8, 2)`` the light sensors' unit vectors (the light follower's).
         avoid: Index of the avoid module, -1 for none.
-        av, ai: The avoid learner's floats and integers (``A_*``).
-        hold, low, high: Per resource: holds its last command; its command range.
+        gi, gf: Global integers and floats (``G_*``): battery and floor columns, threshold,
+            the avoid learner's settings.
+        res: ``(3, R)`` per resource: holds its last command (1.0) or not; its range.
+        targets: ``(2, 4, 4)`` the avoid learner's reward and penalty targets.
+        table: ``(4, 2)`` the avoid learner's wheels per action.
         signals: The signals the step emits (the avoid learner's ``performance``).
     """
 
     channels: tuple[str, ...]
+    widths: tuple[int, ...]
+    starts: np.ndarray
     width: int
     cols: np.ndarray
     ints: np.ndarray
     floats: np.ndarray
     ir_cols: np.ndarray
     light_cols: np.ndarray
-    battery_col: int
-    floor_col: int
     vectors: np.ndarray
     avoid: int
-    av: np.ndarray
-    ai: np.ndarray
-    hold: np.ndarray
-    low: np.ndarray
-    high: np.ndarray
+    gi: np.ndarray
+    gf: np.ndarray
+    res: np.ndarray
+    targets: np.ndarray
+    table: np.ndarray
     signals: tuple[str, ...]
 
 
@@ -106,9 +115,17 @@ def _module_problem(m: Module) -> str | None:
         return f"module {m.name!r}'s generator {type(m.generator).__name__} is not compiled"
     if m.latch is not None and (m.latch.hold != "charging" or m.latch.idle_when_done):
         return f"module {m.name!r} has a {m.latch.hold} latch"
+    if not m.drives:
+        return f"module {m.name!r} drives nothing"
     if m.network.n_inputs > 128:
         return f"module {m.name!r} reads more than 128 inputs"
     gen = m.generator
+    settings = [getattr(gen, k) for k in ("speed", "gain", "min_light", "near", "lr",
+                                           "penalty", "beta", "low") if hasattr(gen, k)]
+    if m.latch is not None:
+        settings += [m.latch.latch_level, m.latch.full]
+    if not np.all(np.isfinite(settings)):
+        return f"module {m.name!r} has a setting that is not finite"
     if isinstance(gen, AvoidLearner | LightFollowerGenerator | StraightGenerator) and set(
             m.drives) != {"wheels"}:
         return f"module {m.name!r} drives {m.drives}"
@@ -122,8 +139,10 @@ def _module_problem(m: Module) -> str | None:
 
 def unsupported(controller: object) -> str | None:
     """Why the compiled step cannot step ``controller`` (``None``: it can)."""
-    if type(controller) is not Controller:
+    if not isinstance(controller, Controller) or type(controller) is not Controller:
         return f"a {type(controller).__name__}, not a Controller"
+    if len(controller.modules) > 62:
+        return "more than 62 modules (the kernels' bit sets)"
     if controller.weighted:
         return "weighted links"
     for r in controller.resources:
@@ -133,6 +152,8 @@ def unsupported(controller: object) -> str | None:
         problem = _module_problem(m)
         if problem is not None:
             return problem
+    if len(make_channels(controller)) > MAX_CHANNELS:
+        return f"more than {MAX_CHANNELS} channels read"
     kinds = [type(m.generator) for m in controller.modules]
     if kinds.count(AvoidLearner) > 1:
         return "more than one avoid learner"
@@ -151,12 +172,10 @@ def unsupported(controller: object) -> str | None:
     return None
 
 
-def make_plan(controller: Controller) -> Plan:
-    """The fixed tables of a controller :func:`unsupported` accepts."""
-    mods = controller.modules
-    widths = {**controller.sensors, **controller.signal_widths}
+def make_channels(controller: Controller) -> tuple[str, ...]:
+    """The channels the kernels read, in the order they lie in the input block."""
     read: dict[str, None] = {}
-    for m in mods:
+    for m in controller.modules:
         for name, _ in m._parsed:
             read[name] = None
         if isinstance(m.generator, AvoidLearner):
@@ -165,7 +184,14 @@ def make_plan(controller: Controller) -> Plan:
             read["light"] = None
         if m.latch is not None:
             read["battery"] = read["floor"] = None
-    channels = tuple(read)
+    return tuple(read)
+
+
+def make_plan(controller: Controller) -> Plan:
+    """The fixed tables of a controller :func:`unsupported` accepts."""
+    mods = controller.modules
+    widths = {**controller.sensors, **controller.signal_widths}
+    channels = make_channels(controller)
     start, col = {}, 0
     for name in channels:
         start[name] = col
@@ -174,7 +200,10 @@ def make_plan(controller: Controller) -> Plan:
     cols = np.zeros((len(mods), n_max), dtype=np.int64)
     ints = np.zeros((len(mods), 7), dtype=np.int64)
     floats = np.zeros((len(mods), 7))
-    avoid, av, ai = -1, np.zeros(6), np.zeros(4, dtype=np.int64)
+    avoid = -1
+    gi, gf = np.zeros(6, dtype=np.int64), np.zeros(7)
+    gf[G_THRESHOLD] = controller.threshold
+    targets, table = np.zeros((2, 4, 4)), np.zeros((4, 2))
     vectors = np.zeros((8, 2))
     for i, m in enumerate(mods):
         k = 0
@@ -201,22 +230,32 @@ def make_plan(controller: Controller) -> Plan:
         if isinstance(gen, AvoidLearner):
             avoid = i
             floats[i, F_NEAR] = gen.near
-            av[A_LR], av[A_LR_PENALTY], av[A_BETA] = gen.lr, gen.lr * gen.penalty, gen.beta
-            av[A_LOW], av[A_RESUME] = gen.low, gen.switch.resume_below
+            gf[G_LR], gf[G_LR_PENALTY], gf[G_BETA] = gen.lr, gen.lr * gen.penalty, gen.beta
+            gf[G_LOW], gf[G_RESUME] = gen.low, gen.switch.resume_below
             pause = gen.switch.pause_above
-            av[A_PAUSE] = 0.0 if pause is None else pause
-            ai[A_PROXIMITY_SUM] = int(gen.proximity == "sum")
-            ai[A_MODE], ai[A_HAS_PAUSE] = MODES[gen.switch.mode], int(pause is not None)
-            ai[A_WHEELS] = controller.resources.index("wheels")
-    span = (lambda name, n: np.arange(start[name], start[name] + n, dtype=np.int64)
-            if name in start else np.zeros(0, dtype=np.int64))
+            gf[G_PAUSE] = 0.0 if pause is None else pause
+            gi[G_PROXIMITY_SUM] = int(gen.proximity == "sum")
+            gi[G_MODE], gi[G_HAS_PAUSE] = MODES[gen.switch.mode], int(pause is not None)
+            gi[G_WHEELS] = controller.resources.index("wheels")
+            targets[0], targets[1] = gen._reward_target, gen._penalty_target
+            table[:] = gen.table
+    gi[G_BATTERY], gi[G_FLOOR] = start.get("battery", 0), start.get("floor", 0)
     res = [RESOURCES[r] for r in controller.resources]
     return Plan(
-        channels=channels, width=col, cols=cols, ints=ints, floats=floats,
-        ir_cols=span("ir", 8), light_cols=span("light", 8),
-        battery_col=start.get("battery", 0), floor_col=start.get("floor", 0),
-        vectors=vectors, avoid=avoid, av=av, ai=ai,
-        hold=np.array([r.default == "hold" for r in res], dtype=bool),
-        low=np.array([r.low for r in res]), high=np.array([r.high for r in res]),
+        channels=channels, widths=tuple(widths[c] for c in channels),
+        starts=np.array([start[c] for c in channels], dtype=np.int64), width=col, cols=cols,
+        ints=ints, floats=floats,
+        ir_cols=_span(start, "ir"), light_cols=_span(start, "light"),
+        vectors=vectors, avoid=avoid, gi=gi, gf=gf,
+        res=np.array([[float(r.default == "hold") for r in res], [r.low for r in res],
+                      [r.high for r in res]]).reshape(3, len(res)),
+        targets=targets, table=table,
         signals=tuple(f"{mods[avoid].name}.performance" for _ in range(avoid >= 0)),
     )
+
+
+def _span(start: dict[str, int], name: str) -> np.ndarray:
+    """The 8 columns of channel ``name`` in the input block (none if it is not there)."""
+    if name not in start:
+        return np.zeros(0, dtype=np.int64)
+    return np.arange(start[name], start[name] + 8, dtype=np.int64)
