@@ -79,6 +79,35 @@ def pairwise(a, n):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def pairwise_at(a, p, n):  # type: ignore[no-untyped-def]
+    """:func:`pairwise` of row ``p`` of a 2-D ``a`` (without making a view of it)."""
+    if n < 8:
+        res = 0.0
+        for i in range(n):
+            res += a[p, i]
+        return 0.0 + res
+    r0, r1, r2, r3 = a[p, 0], a[p, 1], a[p, 2], a[p, 3]
+    r4, r5, r6, r7 = a[p, 4], a[p, 5], a[p, 6], a[p, 7]
+    i = 8
+    whole = n - (n % 8)
+    while i < whole:
+        r0 += a[p, i]
+        r1 += a[p, i + 1]
+        r2 += a[p, i + 2]
+        r3 += a[p, i + 3]
+        r4 += a[p, i + 4]
+        r5 += a[p, i + 5]
+        r6 += a[p, i + 6]
+        r7 += a[p, i + 7]
+        i += 8
+    res = ((r0 + r1) + (r2 + r3)) + ((r4 + r5) + (r6 + r7))
+    while i < n:
+        res += a[p, i]
+        i += 1
+    return 0.0 + res
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def _maximum(a, b):  # type: ignore[no-untyped-def]
     """``np.maximum`` of two floats (NaN propagates)."""
     if a != a:
@@ -187,18 +216,17 @@ def networks(  # type: ignore[no-untyped-def]
             _copy(c5, x, starts[5])
     n_mod, batch = args.shape
     buf = np.empty(max(cols.shape[1], 8))
-    for m in range(n_mod):
-        n = ints[m, K_NIN]
-        recurrent = ints[m, K_RECURRENT] != 0
-        for p in range(batch):
+    n_light = light_cols.shape[0]
+    for p in range(batch):
+        for m in range(n_mod):
+            n = ints[m, K_NIN]
             for k in range(n):
                 buf[k] = x[p, cols[m, k]] * weights[m, p, k]
             s = pairwise(buf, n)
-            if recurrent:
+            if ints[m, K_RECURRENT] != 0:
                 s = s + w_self[m, p] * prev[m, p]
             args[m, p] = 0.5 * (s + bias[m, p])
-    if light_cols.shape[0]:
-        for p in range(batch):
+        if n_light:
             for axis in range(2):
                 for k in range(8):
                     buf[k] = x[p, light_cols[k]] * vectors[k, axis]
@@ -241,6 +269,7 @@ def decide(  # type: ignore[no-untyped-def]
     window = buf.shape[1]
     n_rows = 0
     for p in range(batch):
+        ir_max = _row_max(x, p, ir_cols) if ir_cols.shape[0] else 0.0
         # ---- phase 1: sigmoid, latch, idle, sanitise (Module.gate, compute_activation)
         act_bits = 0
         lock_bits = 0
@@ -255,7 +284,7 @@ def decide(  # type: ignore[no-untyped-def]
                     lv = _maximum(lv, floats[m, F_LEVEL])
             elif latch == 2:
                 flags[n_mod + m, p] = False
-            if ints[m, K_KIND] == AVOID and _row_max(x, p, ir_cols) <= floats[m, F_NEAR]:
+            if ints[m, K_KIND] == AVOID and ir_max <= floats[m, F_NEAR]:
                 lv = 0.0
             if not np.isfinite(lv):
                 counts[m, p] += 1
@@ -360,7 +389,7 @@ def decide(  # type: ignore[no-untyped-def]
             else:  # AVOID: the reinforcement of the last executed action, learning
                 for k in range(8):
                     ir[k] = x[p, ir_cols[k]]
-                prox = pairwise(ir, 8) if gi[G_PROXIMITY_SUM] else _row_max(x, p, ir_cols)
+                prox = pairwise(ir, 8) if gi[G_PROXIMITY_SUM] else ir_max
                 had = flags[2 * n_mod, p]
                 rein = 1.0 if (prox < avoid_f[0, p] or prox <= gf[G_LOW]) else -1.0
                 avoid_f[1, p] = rein if had else 0.0
@@ -379,7 +408,7 @@ def decide(  # type: ignore[no-untyped-def]
                             for k in range(9):
                                 weights[p, j, k] = weights[p, j, k] + step * (t * feats[p, k])
                 n_in = counts[n_mod + 2, p]
-                mean = pairwise(buf[p], window) / np.float64(max(n_in, 1))
+                mean = pairwise_at(buf, p, window) / np.float64(max(n_in, 1))
                 if gi[G_MODE] == 2 and n_in >= window:
                     if mean < gf[G_RESUME]:
                         flags[2 * n_mod + 1, p] = True
