@@ -47,6 +47,10 @@ def setups(draw):
                         "recurrent": draw(st.booleans())}
         if kind == "wander":
             config["speed"] = draw(st.sampled_from([0.3, 0.8, 1.5]))
+            if "avoid" in kinds and draw(st.booleans()):  # a signal as an input
+                signal = f"avoid{kinds.index('avoid')}.performance"
+                config.update(activation_inputs=("ir[2:6]", signal, "light"),
+                              channel_widths={signal: 1})
         elif kind == "follow_light":
             config.update(speed=draw(st.sampled_from([0.2, 0.6])),
                           gain=draw(st.sampled_from([0.5, 1.5])))
@@ -60,10 +64,11 @@ def setups(draw):
                           resume_below=0.3, pause_above=draw(st.sampled_from([None, 0.5])))
         configs.append((kind, config))
     resources = draw(st.sampled_from([("wheels",), ("wheels", "gripper")]))
-    return configs, resources, draw(st.integers(1, 12)), draw(st.integers(0, 2**32 - 1))
+    shared = draw(st.booleans())  # one set of genes and links for the whole batch
+    return configs, resources, draw(st.integers(1, 12)), draw(st.integers(0, 2**32 - 1)), shared
 
 
-def _controller(configs, resources, p: int, seed: int) -> Controller:
+def _controller(configs, resources, p: int, seed: int, shared: bool = False) -> Controller:
     rng = np.random.default_rng(seed)
     modules = []
     for kind, config in configs:
@@ -75,9 +80,11 @@ def _controller(configs, resources, p: int, seed: int) -> Controller:
             module.generator.import_state({"weights": rng.normal(0.0, 2.0, (4, 9))})
         modules.append(module)
     n = len(modules)
-    links = rng.random((p, n, n)) < 0.5  # cycles and all
-    ctl = Controller(modules, links, sensors=SENSORS, resources=resources)
-    ctl.set_parameters({m.name: rng.normal(0.0, 4.0, (p, m.n_params)) for m in modules})
+    rows = 1 if shared else p
+    links = rng.random((rows, n, n)) < 0.5  # cycles and all
+    ctl = Controller(modules, links[0] if shared else links, sensors=SENSORS,
+                     resources=resources)
+    ctl.set_parameters({m.name: rng.normal(0.0, 4.0, (rows, m.n_params)) for m in modules})
     return ctl
 
 
@@ -120,9 +127,9 @@ def assert_same_state(a: Controller, b: Controller) -> None:
 @settings(max_examples=25, deadline=None)
 @given(setups())
 def test_the_compiled_step_is_the_numpy_step(case) -> None:
-    configs, resources, p, seed = case
-    numpy_ctl = _controller(configs, resources, p, seed)
-    ctl = _controller(configs, resources, p, seed)
+    configs, resources, p, seed, shared = case
+    numpy_ctl = _controller(configs, resources, p, seed, shared)
+    ctl = _controller(configs, resources, p, seed, shared)
     fast = CompiledController(ctl)
     rng = np.random.default_rng(seed)
     streams = [np.random.default_rng([seed, i]) for i in range(p)]
