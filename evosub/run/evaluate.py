@@ -25,7 +25,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from evosub.accel import accelerate
+from evosub.registry import Registry
 from evosub.run.failures import stop_if_all_failed
 from evosub.run.setup import EvalSetup, episode_seed, install
 from evosub.worlds.behaviour import Behaviour, BehaviourMeter
@@ -39,6 +39,12 @@ if TYPE_CHECKING:
     from evosub.arbitration import Controller
 
 logger = logging.getLogger(__name__)
+
+STEPPERS: Registry[Any] = Registry(
+    "stepper", {"compiled": "evosub.accel:accelerate"})
+"""How the evaluator steps a controller: :func:`evosub.accel.accelerate` (its compiled step
+where every module is one that step knows, else the controller itself). Found by name, as the
+engines are, so that importing the evaluator — loading a controller does — imports no numba."""
 Tick = Callable[[float], None]
 """Progress inside an evaluation: called with the episodes done so far (fractions while a
 world batch is part-way through its steps), so a long generation can show how far it got."""
@@ -114,7 +120,7 @@ class ChunkEvaluator:
         step knows (:mod:`evosub.accel`; the same numbers as its numpy step) — with the
         actuators its signals drive (the cart's force) added."""
         if self._fast is None or self._fast_of is not controller:
-            self._fast, self._fast_of = accelerate(controller), controller
+            self._fast, self._fast_of = STEPPERS.resolve("compiled")(controller), controller
         if not self.setup.signals:
             return self._fast
         return SignalActuators(self._fast, self.setup.signals)

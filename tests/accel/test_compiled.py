@@ -251,7 +251,7 @@ def test_an_evaluated_generation_scores_the_same_with_either_step(monkeypatch) -
     setup = stage_setup(experiment, 0)
     genes = make_optimiser(experiment, setup.gmap, 0, None).ask()
     compiled = ChunkEvaluator(setup).evaluate(Chunk(2, np.arange(len(genes)), genes))
-    monkeypatch.setattr("evosub.run.evaluate.accelerate", lambda controller: controller)
+    monkeypatch.setattr("evosub.accel.accelerate", lambda controller: controller)
     numpy_ = ChunkEvaluator(setup).evaluate(Chunk(2, np.arange(len(genes)), genes))
     assert not compiled.errors and not numpy_.errors
     assert np.isfinite(compiled.fitness).all() and compiled.fitness.any()
