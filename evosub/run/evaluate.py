@@ -25,6 +25,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from evosub.registry import Registry
 from evosub.run.failures import stop_if_all_failed
 from evosub.run.setup import EvalSetup, episode_seed, install
 from evosub.worlds.behaviour import Behaviour, BehaviourMeter
@@ -38,6 +39,12 @@ if TYPE_CHECKING:
     from evosub.arbitration import Controller
 
 logger = logging.getLogger(__name__)
+
+STEPPERS: Registry[Any] = Registry(
+    "stepper", {"compiled": "evosub.accel:accelerate"})
+"""How the evaluator steps a controller: :func:`evosub.accel.accelerate` (its compiled step
+where every module is one that step knows, else the controller itself). Found by name, as the
+engines are, so that importing the evaluator — loading a controller does — imports no numba."""
 Tick = Callable[[float], None]
 """Progress inside an evaluation: called with the episodes done so far (fractions while a
 world batch is part-way through its steps), so a long generation can show how far it got."""
@@ -80,6 +87,8 @@ class ChunkEvaluator:
         self._world: World | None = None
         self._world_index = -1
         self._controller: Controller | None = None
+        self._fast: Policy | None = None  # the controller's compiled step, or itself
+        self._fast_of: Controller | None = None
         self._bounds = [
             arena_bounds(w.arena.segments()) if isinstance(w, SceneSpec) else None
             for w in setup.training_worlds
@@ -107,10 +116,14 @@ class ChunkEvaluator:
         return self.setup.task.build(life=self.setup.plan.steps)
 
     def policy(self, controller: Controller) -> Policy:
-        """The controller, with the actuators its signals drive (the cart's force) added."""
+        """The controller — stepped by the compiled step when it is made of the modules that
+        step knows (:mod:`evosub.accel`; the same numbers as its numpy step) — with the
+        actuators its signals drive (the cart's force) added."""
+        if self._fast is None or self._fast_of is not controller:
+            self._fast, self._fast_of = STEPPERS.resolve("compiled")(controller), controller
         if not self.setup.signals:
-            return controller
-        return SignalActuators(controller, self.setup.signals)
+            return self._fast
+        return SignalActuators(self._fast, self.setup.signals)
 
     def fitness_for_seeds(
         self, genes: np.ndarray, seeds: list, epochs: list[int] | None = None,
