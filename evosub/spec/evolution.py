@@ -58,6 +58,11 @@ class TaskSpec:
         return task_class(self.name).world
 
     @property
+    def needs_gripper(self) -> bool:
+        """Whether the task reads a gripper's ``holding`` event (the collect task)."""
+        return bool(task_class(self.name).needs_gripper)
+
+    @property
     def signals(self) -> dict[str, str]:
         """``{actuator: parameter}`` of the world actuators a controller signal drives."""
         return dict(task_class(self.name).signals)

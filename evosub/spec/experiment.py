@@ -247,6 +247,12 @@ def resolve_world(
         if exc.file == ref:  # the name itself was wrong: point at the key
             raise source.error(key, exc.message) from None
         raise
+    if task.needs_gripper and not any(robot.gripper is not None for robot in scene.robots):
+        # found by the fuzz sweep: a stage without its own task ran the file's collect task in
+        # the recharge world, and every evaluation failed on the missing ``holding`` event
+        raise source.error(key, f"task {task.name!r} scores objects grasped and released, and "
+                           f"world {ref!r} has no robot with a gripper (expected a scene whose "
+                           "robot has `gripper:`, such as collect, or a task of its own here)")
     if spec.episode.control_dt is not None:
         try:
             scene = replace(scene, control_dt=spec.episode.control_dt)

@@ -60,3 +60,16 @@ def test_a_network_too_large_for_memory_is_one_line_not_a_traceback(tmp_path):
     assert "n_hidden: 10000000" in path.read_text()
     assert "do not fit in memory: Unable to allocate" in _refused(path, tmp_path / "run",
                                                                   "validate")
+
+
+def test_a_stage_whose_task_needs_a_gripper_its_world_lacks_is_refused_before_any_run(tmp_path):
+    """Shard 29/40: ``collect`` without stage 1's ``task`` ran the file's collect task in the
+    recharge world (no gripper), and every evaluation failed on ``KeyError: 'holding'``."""
+    variant = next(v for v in all_variants() if v.id == "collect:drop stages.0.task")
+    path = place(variant, tmp_path / "variant")
+    out = tmp_path / "run"
+    for command in ("validate", "evolve"):
+        line = _refused(path, out, command)
+        assert ": stages[0].world: task 'collect' scores objects grasped and released" in line
+        assert "world 'recharge' has no robot with a gripper" in line
+    assert not out.exists()

@@ -50,6 +50,9 @@ class Task:
     """
 
     needs_objects: ClassVar[bool] = False
+    needs_gripper: ClassVar[bool] = False
+    """Whether the task scores what a gripper does (it reads the ``holding`` event), so that
+    its world must give a robot a gripper: checked when the experiment is read."""
     needs_poses: ClassVar[bool] = False
     world: ClassVar[str | None] = None
     signals: ClassVar[Mapping[str, str]] = {}

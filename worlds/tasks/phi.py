@@ -148,6 +148,7 @@ class CollectTask(PhiTask):
     """
 
     needs_objects: ClassVar[bool] = True
+    needs_gripper: ClassVar[bool] = True
     grasp_bonus: float = 0.5
     release_bonus: float = 0.5
     settle: int = 10
