@@ -29,6 +29,7 @@ import numpy as np
 from evosub.accel.kernels import decide, networks, sample
 from evosub.accel.plan import MAX_CHANNELS, make_plan, unsupported
 from evosub.arbitration import Controller, StepInfo
+from evosub.arbitration.stack import split_weights
 
 
 def _fits(array: np.ndarray, width: int) -> bool:
@@ -97,14 +98,7 @@ class CompiledController:
                 and all(map(operator.is_, params, self._params))):
             return
         n_mod, n_max = self.plan.cols.shape
-        self._w = np.zeros((n_mod, p, n_max))
-        self._w_self = np.zeros((n_mod, p))
-        self._bias = np.zeros((n_mod, p))
-        for i, (m, w) in enumerate(zip(self._mods, params, strict=True)):
-            n = m.network.n_inputs
-            self._w[i, :, :n] = w[:, :n]
-            self._w_self[i] = w[:, n]
-            self._bias[i] = w[:, -1]
+        self._w, self._w_self, self._bias = split_weights(self._mods, params, p, n_max)
         lk = np.broadcast_to(np.asarray(links).astype(bool), (p, n_mod, n_mod))
         lk = lk & ~np.eye(n_mod, dtype=bool)  # nonzero inhibits; never itself
         self._lk = (lk.astype(np.int64) << np.arange(n_mod, dtype=np.int64)).sum(axis=2)

@@ -38,6 +38,23 @@ def stackable(module: Module) -> bool:
             and 0 < module.network.n_inputs <= MAX_STACKED_INPUTS)
 
 
+def split_weights(
+    modules: Sequence[Module], params: Sequence[np.ndarray], rows: int, width: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Each module's activation parameters ``(rows, n + 2)`` as input weights zero-padded to
+    ``(M, rows, width)``, self weights ``(M, rows)`` and biases ``(M, rows)``: the layout both
+    the stacked numpy networks and the compiled step (``evosub.accel``) compute with."""
+    w = np.zeros((len(params), rows, width))
+    w_self = np.zeros((len(params), rows))
+    bias = np.zeros((len(params), rows))
+    for k, (m, p) in enumerate(zip(modules, params, strict=True)):
+        n = m.network.n_inputs
+        w[k, :, :n] = p[:, :n]
+        w_self[k] = p[:, n]
+        bias[k] = p[:, -1]
+    return w, w_self, bias
+
+
 class NetworkStack:
     """The networks of the stackable modules of the largest class, computed together.
 
@@ -79,15 +96,7 @@ class NetworkStack:
         if all(p is q for p, q in zip(params, self._params_of, strict=True)):
             return
         rows = max(p.shape[0] for p in params)
-        f = len(params)
-        self._w = np.zeros((f, rows, self.width))
-        self._w_self = np.zeros((f, rows))
-        self._bias = np.zeros((f, rows))
-        for k, (m, p) in enumerate(zip(self._modules, params, strict=True)):
-            n = m.network.n_inputs
-            self._w[k, :, :n] = p[:, :n]
-            self._w_self[k] = p[:, n]
-            self._bias[k] = p[:, -1]
+        self._w, self._w_self, self._bias = split_weights(self._modules, params, rows, self.width)
         self._params_of = params
 
     def __call__(self, channels: Mapping[str, np.ndarray], batch: int) -> np.ndarray:
