@@ -4,6 +4,13 @@ VENV    := .venv
 BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 
+# Compiled bytecode kept in the venv even where the environment sets PYTHONDONTWRITEBYTECODE
+# (an empty value unsets it): the test suite starts the CLI in hundreds of subprocesses, and
+# each would otherwise compile the editable install's sources again (about a quarter of their
+# CPU time). The cache lives in .venv, so the source tree stays clean.
+export PYTHONDONTWRITEBYTECODE :=
+export PYTHONPYCACHEPREFIX := $(CURDIR)/$(VENV)/pycache
+
 .PHONY: install run test readme bench reference lint clean
 
 $(BIN)/python:
