@@ -134,7 +134,7 @@ def test_every_module_imports_first_in_a_fresh_interpreter():
         # third-party libraries load once, in the parent; each child imports evosub afresh
         for lib in ("numpy", "yaml", "networkx", "matplotlib.pyplot", "imageio.v3", "pybullet",
                     "gymnasium", "pettingzoo", "py_trees", "rclpy", "geometry_msgs.msg",
-                    "std_msgs.msg", "ray"):  # the adapters' libraries too: seconds each
+                    "std_msgs.msg", "ray", "numba"):  # the adapters' and accel's: seconds each
             importlib.import_module(lib)
         failed = []
         for name in sys.argv[1:]:
