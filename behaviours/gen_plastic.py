@@ -132,15 +132,19 @@ class PlasticGenerator(Generator):
         self.gene_order = gene_order
         self.n_post = self.n_hidden + 2
         self.n_pre = self.n_in + self.n_hidden + 2 * int(self.recurrent_outputs)
-        present = np.ones((self.n_post, self.n_pre), dtype=bool)
-        present[: self.n_hidden, self.n_in + self.n_hidden :] = False  # hidden: no motor inputs
-        self.present = present
-        self._dense = bool(present.all())
-        self.n_syn = int(present.sum())
+        # Counted before the synapse matrix is allocated, so that Generator.__init__ refuses a
+        # network too large (n_hidden: 10**7) before it takes memory: every post-synaptic
+        # neuron reads every pre-synaptic unit, except the hidden ones the motor outputs.
+        motor_inputs = self.n_pre - self.n_in - self.n_hidden
+        self.n_syn = self.n_post * self.n_pre - self.n_hidden * motor_inputs
         self.fields = self._fields()
         self.n_params = self.n_syn * len(self.fields)
         self.stochastic = synapse in ("hebb", "noise")
         super().__init__()
+        present = np.ones((self.n_post, self.n_pre), dtype=bool)
+        present[: self.n_hidden, self.n_in + self.n_hidden :] = False  # hidden: no motor inputs
+        self.present = present
+        self._dense = bool(present.all())
         self.drives = {"wheels": 2}
         self._decode()
         self.weights = np.zeros((0, self.n_syn))

@@ -29,6 +29,7 @@ from evosub.behaviours.channels import RESOURCES, STANDARD_WIDTHS, gather, spec_
 from evosub.behaviours.config import Configurable
 from evosub.behaviours.genes import GeneBlock
 from evosub.behaviours.streams import EntryRandom, RngLike
+from evosub.errors import check_gene_count
 
 Scope = Literal["episode", "epoch"]
 """Reset granularity: an *epoch* groups several episodes (trials); generators that keep
@@ -67,7 +68,9 @@ class Generator(Configurable):
     """Base class: batched, per-entry state, reset per episode (or epoch).
 
     Subclasses set ``inputs`` (channel specs read), ``drives`` (resource → width),
-    ``signals`` (local name → width), ``n_params`` and implement ``__call__``; they may
+    ``signals`` (local name → width), ``n_params`` (before calling ``__init__``, which refuses
+    more than :data:`~evosub.errors.MAX_GENES` before anything is allocated) and implement
+    ``__call__``; they may
     override ``allocate`` (size per-entry state) and ``on_reset`` (re-initialise entries).
     """
 
@@ -83,6 +86,10 @@ class Generator(Configurable):
     itself must refuse what it does not take (this base refuses everything)."""
 
     def __init__(self) -> None:
+        # First, before anything is sized by it: a subclass sets n_params from its config and
+        # allocates nothing that scales with it before calling this (a CTRNN with n_hidden:
+        # 10000 would otherwise ask for gigabytes before any check could speak).
+        check_gene_count(self.n_params, type(self).__name__)
         self.drives = {}
         self.signals = {}
         self.batch_size = 0

@@ -81,6 +81,27 @@ MAX_COUNT = 10**7
 would not finish on any machine, so a bigger count is a typo."""
 
 
+MAX_GENES = 10**6
+"""The most genes a genome may have — raw genes, so each bit of a binary-coded parameter counts
+one — and so the most parameters one behaviour generator may have. The stock experiments'
+genomes have at most 650. A counted size is allowed up to :data:`MAX_COUNT`, and a network's
+parameters grow with its square (``n_hidden: 10000`` gives a CTRNN 10^8), so this is what keeps
+a size typed wrong from allocating gigabytes: a generator checks it before its constructor
+allocates anything that scales with it (:class:`~evosub.behaviours.generators.Generator`), and a
+run checks the whole genome and its memory before any population exists
+(:mod:`evosub.run.footprint`). Fixed, not read from the machine: ``validate`` says the same of
+a file everywhere (docs/experiments.md, "How big a run may be")."""
+
+
+def check_gene_count(n_params: int, owner: str) -> None:
+    """Raise ``ValueError`` unless ``owner`` (a generator) has at most :data:`MAX_GENES`
+    parameters; called with the count computed from the config, before allocating by it."""
+    if not 0 <= n_params <= MAX_GENES:
+        raise ValueError(f"{owner} would have {n_params:,} parameters (expected at most "
+                         f"{MAX_GENES:,} genes in a genome: a smaller network, such as fewer "
+                         "n_hidden or narrower inputs)")
+
+
 def check_counts(obj: object, names: tuple[str, ...], low: int = 1) -> None:
     """Each named field (``None`` allowed) is an integer from ``low`` to :data:`MAX_COUNT`."""
     for name in names:

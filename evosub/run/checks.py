@@ -10,13 +10,15 @@ all call :func:`check_runnable`, so a mistake fails in a second, not after a gen
 from __future__ import annotations
 
 from evosub.run.esp import check_optimiser
-from evosub.run.setup import stage_setup
+from evosub.run.setup import genome_maps, stage_setup
 from evosub.spec.experiment import Experiment
+from evosub.spec.footprint import check_footprint
 
 
 def check_runnable(experiment: Experiment) -> None:
     """Raise the first problem that would stop ``experiment`` from running (a SpecError)."""
     experiment.make_controller()  # a bad module config is reported at its line, first
     check_optimiser(experiment)
+    check_footprint(experiment, genome_maps(experiment.spec))  # before any population exists
     for stage in range(len(experiment.spec.stages)):
         stage_setup(experiment, stage)

@@ -50,6 +50,7 @@ from evosub.spec.fleet_experiment import (
     check_fleet_experiment,
     dump_fleet_experiment,
     fleet_path,
+    network,
 )
 from evosub.spec.overrides import load_with_overrides
 from evosub.worlds.engines import make_world, world_batch
@@ -61,21 +62,7 @@ logger = logging.getLogger(__name__)
 ROLE_TAG = 2**32 - 6
 """Second entry of a robot optimiser's seed (apart from the other runners' tags)."""
 CHECKPOINT_KIND = "evosub.fleet_esp"
-SENSORS = tuple(c for c in CHANNELS if c != "memory")
-"""The network's inputs before its memory: the world's channels in the paper's order."""
 Progress = Callable[[dict[str, Any]], None]
-
-
-def network(experiment: FleetExperiment | FleetExperimentSpec) -> ESPGenerator:
-    """The generator every robot's network is: 24 sensor inputs + 2 memory, ``hidden`` neurons,
-    5 steering + 3 throttle units and 2 memory outputs."""
-    spec = experiment.spec if isinstance(experiment, FleetExperiment) else experiment
-    heads = [{"name": "steer", "choices": list(range(ACTUATORS["steering"]))},
-             {"name": "speed", "choices": list(range(ACTUATORS["throttle"]))}]
-    return ESPGenerator(inputs=SENSORS, n_hidden=spec.network.hidden, heads=heads,
-                        n_memory=ACTUATORS["memory"],
-                        hidden_activation=spec.network.hidden_activation, wheels=None,
-                        channel_widths=dict(CHANNELS))
 
 
 def commands(net: ESPGenerator, obs: dict[str, np.ndarray]) -> dict[str, np.ndarray]:

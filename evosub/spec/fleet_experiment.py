@@ -34,14 +34,16 @@ from typing import Literal
 
 import yaml
 
+from evosub.behaviours.gen_esp import ESPGenerator
 from evosub.errors import MAX_COUNT, Source, bad_value, check_seed
 from evosub.spec.evolution import ESPSpec, TaskSpec
 from evosub.spec.fleets import load_fleet
+from evosub.spec.footprint import check_memory
 from evosub.spec.overrides import load_with_overrides
 from evosub.spec.reader import compose, read_text, to_plain
 from evosub.spec.smoke import SMOKE_STEPS, smoke_enabled
-from evosub.worlds.engines import FLEET_ENGINES
-from evosub.worlds.fleet import FleetScene
+from evosub.worlds.engines import FLEET_ENGINES, world_batch
+from evosub.worlds.fleet import ACTUATORS, CHANNELS, FleetScene
 
 FLEETS = Path(str(resources.files("evosub.worlds.fleets")))
 """The stock fleet worlds (``fleet: NAME`` is ``worlds/fleets/NAME.yaml``)."""
@@ -166,6 +168,22 @@ def load_fleet_experiment(path: str | Path, sets: list[str] | None = None) -> Fl
     return check_fleet_experiment(spec, source, path)
 
 
+SENSORS = tuple(c for c in CHANNELS if c != "memory")
+"""The network's inputs before its memory: the world's channels in the paper's order."""
+
+
+def network(experiment: FleetExperiment | FleetExperimentSpec) -> ESPGenerator:
+    """The generator every robot's network is: 24 sensor inputs + 2 memory, ``hidden`` neurons,
+    5 steering + 3 throttle units and 2 memory outputs."""
+    spec = experiment.spec if isinstance(experiment, FleetExperiment) else experiment
+    heads = [{"name": "steer", "choices": list(range(ACTUATORS["steering"]))},
+             {"name": "speed", "choices": list(range(ACTUATORS["throttle"]))}]
+    return ESPGenerator(inputs=SENSORS, n_hidden=spec.network.hidden, heads=heads,
+                        n_memory=ACTUATORS["memory"],
+                        hidden_activation=spec.network.hidden_activation, wheels=None,
+                        channel_widths=dict(CHANNELS))
+
+
 def check_fleet_experiment(spec: FleetExperimentSpec, source: Source,
                            path: Path) -> FleetExperiment:
     """Every check before anything runs, each at its key's line."""
@@ -211,6 +229,12 @@ def check_fleet_experiment(spec: FleetExperimentSpec, source: Source,
             raise source.error(("roles", name, "outsiders"), f"robot {role.robot} has no "
                                "teammate (expected own)")
         partners.append(mates if role.outsiders == "team" else ())
+    # Every robot's ESP holds its sub-populations, the networks a generation asks and a batch
+    # of trials: sized here, before any exists (evosub.spec.footprint).
+    batch = min(world_batch(spec.episode.engine, spec.evolution.batch),
+                spec.esp.population * spec.esp.trials)
+    check_memory(source, network(spec).n_params, spec.esp.population, spec.esp.trials, batch,
+                 (("esp", "population"), ("evolution", "batch")), copies=n)
     return FleetExperiment(spec, source, path, scene, tuple(order), tuple(partners))
 
 
