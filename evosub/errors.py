@@ -90,7 +90,7 @@ a size typed wrong from allocating gigabytes: a generator checks it before its c
 allocates anything that scales with it (:class:`~evosub.behaviours.generators.Generator`), and a
 run checks the whole genome and its memory before any population exists
 (:mod:`evosub.run.footprint`). Fixed, not read from the machine: ``validate`` says the same of
-a file everywhere (docs/experiments.md, "How big a run may be")."""
+a file everywhere (docs/evolution.md, "How big a run may be")."""
 
 
 def check_gene_count(n_params: int, owner: str) -> None:

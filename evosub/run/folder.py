@@ -353,9 +353,11 @@ class RunFolder:
             raise RunError(self.path, "no champion.json: not a run folder, or no generation "
                                       "finished yet") from None
         except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-            raise RunError(path, f"unreadable champion ({exc})") from None
+            raise RunError(path, f"unreadable champion ({exc}; expected the UTF-8 JSON evosub "
+                                 "evolve writes)") from None
         except RecursionError:
-            raise RunError(path, "nested too deeply: not an evosub champion file") from None
+            raise RunError(path, "nested too deeply: not an evosub champion file (expected the "
+                                 "JSON evosub evolve writes, a few levels deep)") from None
         if not isinstance(data, dict) or data.get("kind") != CHAMPION_KIND:
             raise RunError(path, "not an evosub champion file (expected the JSON evosub evolve "
                                  "writes)")

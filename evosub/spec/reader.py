@@ -333,6 +333,11 @@ class _Reader:
             return value
         if len(errors) == 1:
             raise errors[0]
+        if isinstance(node, yaml.MappingNode):  # the one mapping alternative says what is wrong
+            mappings = [e for a, e in zip([a for a in args if a is not type(None)], errors,
+                                          strict=True) if _takes_mapping(a)]
+            if len(mappings) == 1:  # inside it (an inline robot model's radius: -1)
+                raise mappings[0]
         raise self.fail(node, path, f"expected {_describe(tp)}")
 
     def _sequence(self, tp: Any, node: yaml.Node, path: KeyPath) -> Any:
@@ -402,6 +407,11 @@ class _Reader:
             key = next((k for k, v in aliases.items() if v == exc.field_name), exc.field_name)
             line = self.lines.get((*path, key), node.start_mark.line + 1)
             raise SpecError(self.file, line, (*path, key), str(exc)) from None
+
+
+def _takes_mapping(tp: Any) -> bool:
+    """Whether a YAML mapping is what type ``tp`` reads (a spec dataclass or a dict)."""
+    return dataclasses.is_dataclass(tp) or get_origin(tp) in (dict, Mapping) or tp is dict
 
 
 def _kind(node: yaml.Node) -> str:

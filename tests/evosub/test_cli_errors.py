@@ -3,11 +3,13 @@ says what was expected (and the closest name), exit status 2, nothing written.""
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
+import yaml
 
 EVOSUB = [sys.executable, "-m", "evosub.cli"]
 ROOT = Path(__file__).resolve().parents[2]
@@ -74,3 +76,25 @@ def test_validate_takes_stock_names_and_robot_models():
         done = subprocess.run([*EVOSUB, "validate", name], capture_output=True, text=True,
                               timeout=180)
         assert (done.returncode, done.stdout) == (0, f"ok ({kind})\n"), done.stderr
+
+
+def test_what_is_wrong_inside_an_inline_model_and_a_champion_too_deep_say_what_was_expected(
+        tmp_path):
+    """Issue 16's red team: a negative radius in an inline robot model was reported as
+    "expected a string or a mapping" (it is a mapping: what is wrong is inside it), and a
+    champion.json nested 200,000 deep said what it was not, not what was expected."""
+    model = yaml.safe_load((ROOT / "robots/models/khepera.yaml").read_text())
+    model["radius"] = -1
+    scene = (ROOT / "worlds/scenes/recharge.yaml").read_text()
+    assert "  - model: khepera_calibrated\n" in scene
+    path = tmp_path / "scene.yaml"
+    path.write_text(scene.replace("  - model: khepera_calibrated\n",
+                                  f"  - model: {json.dumps(model)}\n"))
+    line = fails("validate", str(path))
+    assert line.startswith(f"{path}:") and ": robots[0].model.radius: " in line, line
+    assert "(expected a positive number)" in line, line
+    run = tmp_path / "run"
+    run.mkdir()
+    (run / "champion.json").write_text("[" * 200_000 + "]" * 200_000)
+    line = fails("export", str(run))
+    assert line.startswith(f"{run / 'champion.json'}: nested too deeply") and "expected" in line
