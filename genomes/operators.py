@@ -246,7 +246,8 @@ def gaussian(
     rate = _check_rate("gaussian rate", rate)
     sigma = float(sigma)
     if not sigma >= 0.0 or not np.isfinite(sigma):
-        raise ValueError(f"gaussian sigma must be a finite number >= 0, got {sigma}")
+        raise ValueError(f"gaussian sigma must be a finite number >= 0, got {sigma} (expected a "
+                         "fraction of each gene's range, such as 0.1)")
     out = _population(genes, layout)
     cols = _columns(layout, mask, "reals")
     if cols.size:
