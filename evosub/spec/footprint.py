@@ -16,9 +16,11 @@ file. With a machine-dependent limit the same file would be valid on one machine
 another, a run folder's ``spec.yaml`` might not replay where it was copied, and the tests and
 the fuzz sweep would answer differently on a busy machine than on an idle one. The fixed limit
 (:data:`MEMORY_LIMIT`, 2 GiB of gene arrays) is some 80 times the largest stock experiment's
-(a fleet experiment's eight ESPs: about 23 MiB; ctrnn_tmaze: 9 MiB) and fits the smallest machine evosub is meant for (8 GB, with the
-worlds and Python beside it); a run under it that a smaller machine cannot hold still ends in
-one line (the all-evaluations-failed stop, exit 1).
+(a fleet experiment's eight ESPs: about 23 MiB; ctrnn_tmaze: 9 MiB) and fits the smallest
+machine evosub is meant for (8 GB, with the worlds and Python beside it); a run under it that a
+smaller machine cannot hold still ends in one line (the all-evaluations-failed stop, exit 1).
+The estimate is close: ctrnn_line with 200 hidden neurons (210,045 genes) is estimated at 1.72
+GiB and its smoke run peaked at 1.80 GiB resident.
 """
 
 from __future__ import annotations
