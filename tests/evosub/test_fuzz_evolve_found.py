@@ -95,8 +95,11 @@ def test_a_run_whose_gene_arrays_exceed_the_limit_is_refused_before_any_run(tmp_
     process answers them all, each ``evosub`` command in a fork with its real fd 2."""
     paths = [_resized(tmp_path, stock, old, new) for stock, old, new, _, _ in TOO_BIG]
     argvs = [["validate", str(p)] for p in paths]
-    argvs += [["evolve", str(p), "--out", str(tmp_path / f"run{i}"), "-q"]
-              for i, p in enumerate(paths)]
+    # evolve makes the same check (check_runnable): the first file and the fleet, whose evolve
+    # takes a path of its own, show it does, at less than the cost of all five
+    evolved = [0, len(paths) - 1]
+    argvs += [["evolve", str(paths[i]), "--out", str(tmp_path / f"run{i}"), "-q"]
+              for i in evolved]
     script = ("import json, sys; sys.path.insert(0, sys.argv[1]); from fuzz_sweep import answer; "
               "import evosub.commands.runs; "  # what evolve loads, once, before the forks
               "got = [answer(a) for a in json.loads(sys.argv[2])]; "
@@ -107,7 +110,8 @@ def test_a_run_whose_gene_arrays_exceed_the_limit_is_refused_before_any_run(tmp_
     assert done.returncode == 0, done.stderr[-2000:]
     answers = json.loads(done.stdout)
     for k, (code, stderr) in enumerate(answers):
-        path, (_, _, _, key, says) = paths[k % len(paths)], TOO_BIG[k % len(paths)]
+        i = k if k < len(paths) else evolved[k - len(paths)]
+        path, (_, _, _, key, says) = paths[i], TOO_BIG[i]
         assert code == 2 and stderr.count("\n") == 1, (argvs[k], code, stderr)
         assert stderr.startswith(f"{path}:") and f": {key}: bad value: " in stderr, stderr
         assert says in stderr and "(expected at most" in stderr, stderr

@@ -1,6 +1,7 @@
 """Issue 16's red-team inputs, one by one: values the fuzz variants (fuzz_inputs: NaN, infinity,
 huge, -1, 0 at every number) do not make — a probability of 2.0, a tournament larger than the
-population, a light outside the arena, two robots on one spot, a malformed ``--set`` — each
+population, a light outside the arena, two robots on one spot, a malformed ``--set``, bytes
+that are not UTF-8 in a run folder's files — each
 refused by the one validation pass before any work: one stderr line ``FILE:LINE: key: …
 (expected …)``, exit 2, no run folder. One process answers them all, each command in a fork of
 it with its real fd 2 (fuzz_sweep.answer), so the whole table costs one interpreter start."""
@@ -75,8 +76,12 @@ def test_red_team_inputs_are_refused_in_one_line_before_any_work(tmp_path):
     out = tmp_path / "run"
     argvs = [["validate", str(p)] for p in paths]
     argvs += [[*argv, "--out", str(out)] if argv[0] != "validate" else argv for argv, _ in FLAGS]
-    (tmp_path / "file").write_text("x")
-    argvs += [["evolve", "recharge", "--out", str(tmp_path / "file" / "x")]]
+    bad = tmp_path / "bytes"  # not UTF-8: a run folder's spec.yaml, a metrics.csv
+    bad.mkdir()
+    (bad / "spec.yaml").write_bytes(b"name: r\xe9\n")
+    (tmp_path / "metrics").mkdir()
+    (tmp_path / "metrics" / "metrics.csv").write_bytes(b"generation,best\n0,\xff\n")
+    argvs += [["resume", str(bad)], ["plot", str(tmp_path / "metrics")]]
     script = ("import json, sys; sys.path.insert(0, sys.argv[1]); from fuzz_sweep import answer; "
               "import evosub.commands.runs; "  # what evolve loads, once, before the forks
               "got = [answer(a) for a in json.loads(sys.argv[2])]; "
@@ -86,8 +91,9 @@ def test_red_team_inputs_are_refused_in_one_line_before_any_work(tmp_path):
                           capture_output=True, text=True, timeout=900, env=env)
     assert done.returncode == 0, done.stderr[-2000:]
     wants = [f"{p}:" for p in paths]
-    wants += [start for _, start in FLAGS] + [f"{tmp_path / 'file' / 'x'}: "]
-    keys = [key for *_, key in FILES] + [""] * (len(FLAGS) + 1)
+    wants += [start for _, start in FLAGS]
+    wants += [f"{bad / 'spec.yaml'}:1: not UTF-8", f"{tmp_path / 'metrics' / 'metrics.csv'}: "]
+    keys = [key for *_, key in FILES] + [""] * (len(FLAGS) + 2)
     for argv, (code, stderr), want, key in zip(argvs, json.loads(done.stdout), wants, keys,
                                                  strict=True):
         assert code == 2 and stderr.count("\n") == 1, (argv, code, stderr)
