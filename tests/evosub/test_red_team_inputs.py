@@ -39,6 +39,9 @@ FILES = [
     (E, "recharge", "- type: wander", "- type: ':Wander'", "architecture.modules[0].type: "),
     (E, "ctrnn_line", "class: ctrnn", "class: nosuch", "architecture.modules[0].config: "),
     (E, "ctrnn_line", "          class: ctrnn\n", "", "architecture.modules[0].config: "),
+    # evolve exited 0 with an all-NaN champion: a 6-input network on 3 pole readings
+    (E, "esp_double_pole", "velocities: true", "velocities: false",
+     "architecture.modules[0]: module 'brain' assumes channel 'pole' has width 6"),
     (S, "recharge", "size: [0.60, 0.45]", "size: [1e308, 0.45]", "arena.size[0]: "),
     (S, "recharge", "position: [0.22, 0.145, 0.04]", "position: [5.0, 0.145, 0.04]",
      "lights[0].position: "),
