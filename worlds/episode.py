@@ -137,6 +137,11 @@ class TrialPlan:
     poison: PoisonSchedule | None = None
 
     @property
+    def draws_sides(self) -> bool:
+        """Whether :meth:`first_sides` draws from the schedule streams (a random first side)."""
+        return self.reward is not None and self.reward.first == "random"
+
+    @property
     def trials(self) -> int:
         return len(self.trial_steps)
 
@@ -198,13 +203,18 @@ class EpisodeTask(Protocol):
         ...
 
 
-def episode_streams(seeds: Sequence[Seed]) -> tuple[list, list, list]:
-    """Per entry: the world's seed, the controller's generator, the schedule's generator."""
+def episode_streams(seeds: Sequence[Seed], schedules: bool = True) -> tuple[list, list, list]:
+    """Per entry: the world's seed, the controller's generator, the schedule's generator.
+
+    With ``schedules`` false the schedule generators are not made (an empty list): a plan
+    that draws no side (:attr:`TrialPlan.draws_sides`) never reads them, and a generation
+    makes hundreds. The three streams are spawned either way, so the others are the same.
+    """
     sequences = [s if isinstance(s, np.random.SeedSequence) else np.random.SeedSequence(s)
                  for s in seeds]
     triples = [s.spawn(3) for s in sequences]
     return ([w for w, _, _ in triples], [np.random.default_rng(c) for _, c, _ in triples],
-            [np.random.default_rng(p) for _, _, p in triples])
+            [np.random.default_rng(p) for _, _, p in triples] if schedules else [])
 
 
 def robot_view(obs: dict[str, np.ndarray], robot: int = 0) -> dict[str, np.ndarray]:
@@ -234,7 +244,7 @@ def play(
     observation.
     """
     batch = len(seeds)
-    world_seeds, rngs, schedule_rngs = episode_streams(seeds)
+    world_seeds, rngs, schedule_rngs = episode_streams(seeds, schedules=plan.draws_sides)
     trial_seeds = [s.spawn(plan.trials - 1) if plan.trials > 1 else [] for s in world_seeds]
     index = np.zeros(batch, dtype=np.int64) if epochs is None else np.asarray(epochs)
     first = plan.first_sides(index, schedule_rngs)
@@ -256,11 +266,13 @@ def play(
                 task.see_poses(world.poses()[:, 0])
         if on_trial is not None:
             on_trial(trial, side)
+        view = robot_view(obs)
         for _ in range(length):
             if task is not None and task.done().all():
                 break  # nothing can change any fitness in this trial any more
-            commands = controller.step(robot_view(obs))
+            commands = controller.step(view)
             obs = world.step({r: c[:, None] for r, c in commands.items()})
+            view = robot_view(obs)  # the task's now, the controller's next step (read only)
             if after_step is not None:
                 after_step()
             if task is not None:
@@ -268,7 +280,7 @@ def play(
                 objects = world.object_positions() if task.needs_objects else None
                 if poses:
                     task.see_poses(world.poses()[:, 0])
-                task.step(robot_view(obs), commands, events, objects)
+                task.step(view, commands, events, objects)
             if on_step is not None:
                 on_step(t, obs, commands)
             t += 1

@@ -7,7 +7,7 @@ asking pybullet (and can be shared with a kinematic tier).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -27,6 +27,12 @@ class ZoneTable:
     extent: np.ndarray  # (Z, 2): radius twice for circles, half sizes for rectangles
     floor: np.ndarray  # (Z,) the floor sensor's reading on the zone
     enabled: np.ndarray  # (Z,) enabled at the start of an episode
+    # the columns of each kind, worked out once: every step's events ask for three kinds
+    _columns: dict[str, np.ndarray] = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        columns = {k: np.flatnonzero(self.kind == i) for i, k in enumerate(KINDS)}
+        object.__setattr__(self, "_columns", columns)
 
     @classmethod
     def from_specs(cls, zones: tuple[ZoneSpec, ...]) -> ZoneTable:
@@ -61,8 +67,17 @@ class ZoneTable:
         return np.where(self.circle, in_circle, in_rect) & enabled[:, None, :]
 
     def of_kind(self, inside: np.ndarray, kind: str) -> np.ndarray:
-        """``(P, R)``: inside any enabled zone of ``kind``."""
-        return (inside & (self.kind == KINDS.index(kind))).any(-1)
+        """``(P, R)``: inside any enabled zone of ``kind`` (a fresh array).
+
+        The same booleans as ``(inside & (kind == k)).any(-1)``, in one numpy call for a kind
+        with no zone or one (every stock scene's charger, reward and poison).
+        """
+        cols = self._columns[kind]
+        if cols.size == 0:
+            return np.zeros(inside.shape[:-1], dtype=bool)
+        if cols.size == 1:
+            return inside[..., cols[0]].copy()
+        return inside[..., cols].any(-1)
 
     def floor_reading(self, inside: np.ndarray) -> np.ndarray:
         """``(P, R)``: the brightest zone reading under each robot (0 outside all)."""

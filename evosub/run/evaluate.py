@@ -33,7 +33,7 @@ from evosub.worlds.engines import make_world, world_batch
 from evosub.worlds.episode import Policy, SignalActuators, play
 from evosub.worlds.protocol import World
 from evosub.worlds.scene import SceneSpec
-from evosub.worlds.tasks import Task, arena_bounds
+from evosub.worlds.tasks import PhiTask, Task, arena_bounds
 
 if TYPE_CHECKING:
     from evosub.arbitration import Controller
@@ -41,10 +41,12 @@ if TYPE_CHECKING:
 logger = logging.getLogger(__name__)
 
 STEPPERS: Registry[Any] = Registry(
-    "stepper", {"compiled": "evosub.accel:accelerate"})
+    "stepper", {"compiled": "evosub.accel:accelerate", "phi": "evosub.accel.phi:CompiledPhi"})
 """How the evaluator steps a controller: :func:`evosub.accel.accelerate` (its compiled step
-where every module is one that step knows, else the controller itself). Found by name, as the
-engines are, so that importing the evaluator — loading a controller does — imports no numba."""
+where every module is one that step knows, else the controller itself); and a plain Φ task:
+:class:`evosub.accel.phi.CompiledPhi` (the same accounting in one compiled call). Found by
+name, as the engines are, so that importing the evaluator — loading a controller does —
+imports no numba."""
 Tick = Callable[[float], None]
 """Progress inside an evaluation: called with the episodes done so far (fractions while a
 world batch is part-way through its steps), so a long generation can show how far it got."""
@@ -112,8 +114,10 @@ class ChunkEvaluator:
             self._controller = self.setup.controller()
         return self._world, self._controller
 
-    def task(self) -> Task:
-        return self.setup.task.build(life=self.setup.plan.steps)
+    def task(self) -> Any:
+        """A fresh task for a world batch; a plain Φ with its compiled step (``STEPPERS``)."""
+        task: Task = self.setup.task.build(life=self.setup.plan.steps)
+        return STEPPERS.resolve("phi")(task) if type(task) is PhiTask else task
 
     def policy(self, controller: Controller) -> Policy:
         """The controller — stepped by the compiled step when it is made of the modules that

@@ -55,6 +55,14 @@ class KinematicWorld(SceneWorld):
         self._rng = np.zeros((batch, 4), dtype=np.uint64)
         self._cache = np.ones((*shape, 3))  # cos, sin of each heading; anything near
         self._held = np.zeros(batch, dtype=bool)  # entries step() leaves as they are (hold)
+        self._any_held = False
+        self._everyone = np.ones(batch, dtype=bool)  # the kernel's ``active`` (only read)
+        # what the kernel writes for a camera or gripper the scene's robots do not have:
+        # never handed out, so one set of arrays serves every step
+        s = self.model.ir.count
+        self._unread = (np.zeros((batch, self.n_robots, self._layout.n_sectors)),
+                        np.zeros((batch, self.n_robots, 1)), np.zeros((batch, self.n_robots, 2)))
+        self._ir_count = s
 
     # -- life cycle ---------------------------------------------------------------------
     def reset(
@@ -68,8 +76,13 @@ class KinematicWorld(SceneWorld):
         """
         todo = self._entries(seeds, mask)
         self._held = self._held & ~todo
+        self._any_held = bool(self._held.any())
         for i in np.flatnonzero(todo).tolist():
-            self._rng[i] = state_of(np.random.default_rng(seeds[i]))
+            # default_rng(seed)'s bit generator, without the Generator around it: only its
+            # state is wanted, and a reset of a generation's batch makes hundreds
+            seed = seeds[i]
+            bits = seed if isinstance(seed, np.random.Generator) else np.random.PCG64(seed)
+            self._rng[i] = state_of(bits)
         # worlds.placement's start_poses and scatter, compiled, on the same streams
         place(todo, self._rng, self._pose, self._objects, *self._placement)
         self._grip[todo] = 0.0
@@ -95,6 +108,7 @@ class KinematicWorld(SceneWorld):
         if mask.shape != (self.batch,):
             raise ValueError(f"hold mask must be ({self.batch},), got {mask.shape}")
         self._held = mask.copy()
+        self._any_held = bool(mask.any())
 
     def step(self, commands: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
         """Advance every entry by one control step (the commands of ``World.step``)."""
@@ -106,7 +120,7 @@ class KinematicWorld(SceneWorld):
         if self._has_gripper:
             self._target_grippers(commands.get("gripper"), self._battery <= 0.0)
         self.steps += 1
-        if not self._held.any():
+        if not self._any_held:
             return self._advance(True)
         self._wheels[self._held] = applied[self._held]
         return self._advance(True, everyone=False)
@@ -161,15 +175,17 @@ class KinematicWorld(SceneWorld):
         held = None if everyone else self._held
         if held is not None:
             before = (self._obs, self._collision, self._inside)
-        s = self.model.ir.count
-        ir, light = np.empty((b, r, s)), np.empty((b, r, s))
+        ir, light = np.empty((2, b, r, self._ir_count))  # each C-contiguous, as the kernel's
         floor = np.empty((b, r, 1))
-        camera = np.zeros((b, r, lay.n_sectors))
-        barrier, gstate = np.zeros((b, r, 1)), np.zeros((b, r, 2))
+        camera, barrier, gstate = self._unread
+        if "camera" in self.channels:
+            camera = np.zeros((b, r, lay.n_sectors))
+        if self._has_gripper:
+            barrier, gstate = np.zeros((b, r, 1)), np.zeros((b, r, 2))
         self._collision = np.empty((b, r), dtype=bool)
         self._inside = np.empty((b, r, len(self.zones.names)), dtype=bool)
         advance(
-            move, np.ones(b, dtype=bool) if held is None else ~held,
+            move, self._everyone if held is None else ~held,
             self._wheels, self._pose, self._battery, self._on_charger, self._objects,
             self._grip, self._gripi, self._zone_enabled, self._rng, self._cache,
             lay.solids, len(lay.boxes) + len(lay.cylinders), lay.robots, lay.ir_ends, lay.ir_table,
