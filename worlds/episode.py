@@ -21,7 +21,8 @@ episode = one epoch:
 
 An entry's seed is split into a world stream (trial k > 0 get children of it), a controller
 stream and a schedule stream (the random first side), so an entry's episode never depends on
-its batch, its place in it, or the worker that ran it.
+its batch, its place in it, or the worker that ran it — nor on having been played before: the
+seed objects passed in are not spawned from (:mod:`evosub.worlds.seeds`).
 """
 
 from __future__ import annotations
@@ -34,6 +35,7 @@ import numpy as np
 
 from evosub.errors import SpecValueError, bad_value
 from evosub.worlds.protocol import Seed, World
+from evosub.worlds.seeds import as_sequences, children
 
 StepHook = Callable[[int, dict[str, np.ndarray], dict[str, np.ndarray]], None]
 TrialHook = Callable[[int, np.ndarray], None]
@@ -206,15 +208,15 @@ class EpisodeTask(Protocol):
 def episode_streams(seeds: Sequence[Seed], schedules: bool = True) -> tuple[list, list, list]:
     """Per entry: the world's seed, the controller's generator, the schedule's generator.
 
-    With ``schedules`` false the schedule generators are not made (an empty list): a plan
-    that draws no side (:attr:`TrialPlan.draws_sides`) never reads them, and a generation
-    makes hundreds. The three streams are spawned either way, so the others are the same.
+    They come from the seed's first three children (``spawn(3)``'s, made without spawning:
+    :func:`evosub.worlds.seeds.children`, so playing the same seed object twice plays the same
+    episode). With ``schedules`` false the schedule generators are not made (an empty list): a
+    plan that draws no side (:attr:`TrialPlan.draws_sides`) never reads them, and a generation
+    makes hundreds.
     """
-    sequences = [s if isinstance(s, np.random.SeedSequence) else np.random.SeedSequence(s)
-                 for s in seeds]
-    triples = [s.spawn(3) for s in sequences]
-    return ([w for w, _, _ in triples], [np.random.default_rng(c) for _, c, _ in triples],
-            [np.random.default_rng(p) for _, _, p in triples] if schedules else [])
+    triples = [children(s, 3 if schedules else 2) for s in as_sequences(seeds)]
+    return ([t[0] for t in triples], [np.random.default_rng(t[1]) for t in triples],
+            [np.random.default_rng(t[2]) for t in triples] if schedules else [])
 
 
 def robot_view(obs: dict[str, np.ndarray], robot: int = 0) -> dict[str, np.ndarray]:
@@ -245,7 +247,7 @@ def play(
     """
     batch = len(seeds)
     world_seeds, rngs, schedule_rngs = episode_streams(seeds, schedules=plan.draws_sides)
-    trial_seeds = [s.spawn(plan.trials - 1) if plan.trials > 1 else [] for s in world_seeds]
+    trial_seeds = [children(s, plan.trials - 1) if plan.trials > 1 else [] for s in world_seeds]
     index = np.zeros(batch, dtype=np.int64) if epochs is None else np.asarray(epochs)
     first = plan.first_sides(index, schedule_rngs)
     obs = world.reset(world_seeds)
