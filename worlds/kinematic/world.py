@@ -25,6 +25,7 @@ from evosub.worlds.kinematic.layout import Layout
 from evosub.worlds.kinematic.motion import ARM, ARM_T, FINGERS, FINGERS_T, GRASPED, HELD, RELEASED
 from evosub.worlds.kinematic.placement import place, placement_tables
 from evosub.worlds.kinematic.rng import state_of
+from evosub.worlds.kinematic.seeding import seed_states
 from evosub.worlds.scene import SceneSpec
 from evosub.worlds.scene_world import SceneWorld
 
@@ -77,12 +78,14 @@ class KinematicWorld(SceneWorld):
         todo = self._entries(seeds, mask)
         self._held = self._held & ~todo
         self._any_held = bool(self._held.any())
-        for i in np.flatnonzero(todo).tolist():
-            # default_rng(seed)'s bit generator, without the Generator around it: only its
-            # state is wanted, and a reset of a generation's batch makes hundreds
-            seed = seeds[i]
-            bits = seed if isinstance(seed, np.random.Generator) else np.random.PCG64(seed)
-            self._rng[i] = state_of(bits)
+        restarted = np.flatnonzero(todo).tolist()
+        # default_rng(seed)'s PCG64 state: all at once from the seeds' pools, or one by one
+        states = seed_states([seeds[i] for i in restarted])
+        if states is not None:
+            self._rng[restarted] = states
+        else:
+            for i in restarted:
+                self._rng[i] = state_of(np.random.default_rng(seeds[i]))
         # worlds.placement's start_poses and scatter, compiled, on the same streams
         place(todo, self._rng, self._pose, self._objects, *self._placement)
         self._grip[todo] = 0.0
