@@ -89,4 +89,6 @@ class ZoneTable:
         """``(P, R)``: the index of the first zone under each robot, −1 for none."""
         if inside.shape[-1] == 0:
             return np.full(inside.shape[:-1], -1)
+        if inside.shape[-1] == 1:  # one numpy call for a scene of one zone (recharge's charger)
+            return np.where(inside[..., 0], 0, -1)
         return np.where(inside.any(-1), inside.argmax(-1), -1)
