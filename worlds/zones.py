@@ -77,7 +77,7 @@ class ZoneTable:
             return np.zeros(inside.shape[:-1], dtype=bool)
         if cols.size == 1:
             return inside[..., cols[0]].copy()
-        return inside[..., cols].any(-1)
+        return np.asarray(inside[..., cols].any(-1))
 
     def floor_reading(self, inside: np.ndarray) -> np.ndarray:
         """``(P, R)``: the brightest zone reading under each robot (0 outside all)."""

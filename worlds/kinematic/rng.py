@@ -30,10 +30,9 @@ _S64 = np.uint64(64)
 _DOUBLE_UNIT = 1.0 / 9007199254740992.0  # 2**-53, as numpy's next_double
 
 
-def state_of(rng: np.random.Generator | np.random.BitGenerator) -> np.ndarray:
-    """The generator's (or bit generator's) PCG64 state as four ``uint64`` (raises for other
-    bit generators)."""
-    st = getattr(rng, "bit_generator", rng).state
+def state_of(rng: np.random.Generator) -> np.ndarray:
+    """The generator's PCG64 state as four ``uint64`` (raises for other bit generators)."""
+    st = rng.bit_generator.state
     if st["bit_generator"] != "PCG64":
         raise TypeError(f"the kinematic engine needs PCG64 generators, got {st['bit_generator']}")
     s, inc = int(st["state"]["state"]), int(st["state"]["inc"])
