@@ -21,7 +21,8 @@ episode = one epoch:
 
 An entry's seed is split into a world stream (trial k > 0 get children of it), a controller
 stream and a schedule stream (the random first side), so an entry's episode never depends on
-its batch, its place in it, or the worker that ran it.
+its batch, its place in it, or the worker that ran it — nor on having been played before: the
+seed objects passed in are not spawned from (:mod:`evosub.worlds.seeds`).
 """
 
 from __future__ import annotations
@@ -34,6 +35,7 @@ import numpy as np
 
 from evosub.errors import SpecValueError, bad_value
 from evosub.worlds.protocol import Seed, World
+from evosub.worlds.seeds import as_sequences, children
 
 StepHook = Callable[[int, dict[str, np.ndarray], dict[str, np.ndarray]], None]
 TrialHook = Callable[[int, np.ndarray], None]
@@ -137,6 +139,11 @@ class TrialPlan:
     poison: PoisonSchedule | None = None
 
     @property
+    def draws_sides(self) -> bool:
+        """Whether :meth:`first_sides` draws from the schedule streams (a random first side)."""
+        return self.reward is not None and self.reward.first == "random"
+
+    @property
     def trials(self) -> int:
         return len(self.trial_steps)
 
@@ -198,13 +205,18 @@ class EpisodeTask(Protocol):
         ...
 
 
-def episode_streams(seeds: Sequence[Seed]) -> tuple[list, list, list]:
-    """Per entry: the world's seed, the controller's generator, the schedule's generator."""
-    sequences = [s if isinstance(s, np.random.SeedSequence) else np.random.SeedSequence(s)
-                 for s in seeds]
-    triples = [s.spawn(3) for s in sequences]
-    return ([w for w, _, _ in triples], [np.random.default_rng(c) for _, c, _ in triples],
-            [np.random.default_rng(p) for _, _, p in triples])
+def episode_streams(seeds: Sequence[Seed], schedules: bool = True) -> tuple[list, list, list]:
+    """Per entry: the world's seed, the controller's generator, the schedule's generator.
+
+    They come from the seed's first three children (``spawn(3)``'s, made without spawning:
+    :func:`evosub.worlds.seeds.children`, so playing the same seed object twice plays the same
+    episode). With ``schedules`` false the schedule generators are not made (an empty list): a
+    plan that draws no side (:attr:`TrialPlan.draws_sides`) never reads them, and a generation
+    makes hundreds.
+    """
+    triples = [children(s, 3 if schedules else 2) for s in as_sequences(seeds)]
+    return ([t[0] for t in triples], [np.random.default_rng(t[1]) for t in triples],
+            [np.random.default_rng(t[2]) for t in triples] if schedules else [])
 
 
 def robot_view(obs: dict[str, np.ndarray], robot: int = 0) -> dict[str, np.ndarray]:
@@ -234,8 +246,8 @@ def play(
     observation.
     """
     batch = len(seeds)
-    world_seeds, rngs, schedule_rngs = episode_streams(seeds)
-    trial_seeds = [s.spawn(plan.trials - 1) if plan.trials > 1 else [] for s in world_seeds]
+    world_seeds, rngs, schedule_rngs = episode_streams(seeds, schedules=plan.draws_sides)
+    trial_seeds = [children(s, plan.trials - 1) if plan.trials > 1 else [] for s in world_seeds]
     index = np.zeros(batch, dtype=np.int64) if epochs is None else np.asarray(epochs)
     first = plan.first_sides(index, schedule_rngs)
     obs = world.reset(world_seeds)
@@ -256,11 +268,13 @@ def play(
                 task.see_poses(world.poses()[:, 0])
         if on_trial is not None:
             on_trial(trial, side)
+        view = robot_view(obs)
         for _ in range(length):
             if task is not None and task.done().all():
                 break  # nothing can change any fitness in this trial any more
-            commands = controller.step(robot_view(obs))
+            commands = controller.step(view)
             obs = world.step({r: c[:, None] for r, c in commands.items()})
+            view = robot_view(obs)  # the task's now, the controller's next step (read only)
             if after_step is not None:
                 after_step()
             if task is not None:
@@ -268,7 +282,7 @@ def play(
                 objects = world.object_positions() if task.needs_objects else None
                 if poses:
                     task.see_poses(world.poses()[:, 0])
-                task.step(robot_view(obs), commands, events, objects)
+                task.step(view, commands, events, objects)
             if on_step is not None:
                 on_step(t, obs, commands)
             t += 1
