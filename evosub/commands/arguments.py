@@ -100,6 +100,10 @@ def add_commands(sub: Any, handlers: Mapping[str, Handler]) -> None:
     p.add_argument("--seeds", default=None, metavar="LIST",
                    help="a sweep: one run per seed (e.g. 0-9 or 0,3,7) in OUT/seed-S, and a "
                         "summary; re-running it skips finished seeds")
+    p.add_argument("--lockstep", action="store_true",
+                   help="with --seeds: evolve the seeds together, every generation's genomes "
+                        "of all of them evaluated as one batch (the same run folders; much "
+                        "faster on the kinematic engine)")
     p.add_argument("--generations", type=positive_int, default=None,
                    help="generations of every stage")
     p.add_argument("--population", type=positive_int, default=None, help="population size")

@@ -30,6 +30,7 @@ import time
 from collections.abc import Callable
 from typing import IO, Any
 
+import numpy as np
 from tqdm import tqdm
 
 logger = logging.getLogger("evosub.progress")
@@ -135,6 +136,9 @@ class ProgressDisplay:
                          event["done"], event["total"], "episodes")
             return
         self.finish()
+        if event.get("event") == "lockstep":
+            self.line(lockstep_line(event, self._eta(event)))
+            return
         self.line(generation_line(event, self._eta(event)))
 
     def _eta(self, row: dict[str, Any]) -> float:
@@ -151,5 +155,21 @@ def generation_line(row: dict[str, Any], eta: float) -> str:
     text = (f"[{row['stage']}] generation {row['generation'] + 1}/{row['of']}  "
             f"best {row['best']:.4f}  mean {row['mean']:.4f}  best ever {row['best_ever']:.4f}  "
             f"{rate:.1f} evals/s  {duration(row['seconds'])}")
+    left = int(row["of"]) - (int(row["generation"]) + 1)
+    return text + (f"  stage ETA {duration(eta)}" if left > 0 else "  stage done")
+
+
+def lockstep_line(row: dict[str, Any], eta: float) -> str:
+    """One finished generation of runs evolved in lockstep (:mod:`evosub.run.lockstep`): how
+    many runs, the best of their bests and the median of their bests and means, the set's speed
+    and time left; runs that reached the target in it are named."""
+    rate = row["evaluations"] / row["seconds"] if row["seconds"] > 0 else float("inf")
+    best, mean = np.asarray(row["best"]), np.asarray(row["mean"])
+    text = (f"[{row['stage']}] generation {row['generation'] + 1}/{row['of']}  "
+            f"{len(best)} runs  best {best.max():.4f} (median {np.median(best):.4f})  "
+            f"mean {np.median(mean):.4f}  best ever {row['best_ever']:.4f}  "
+            f"{rate:.1f} evals/s  {duration(row['seconds'])}")
+    if row["reached"]:
+        text += f"  target reached by seed {', '.join(map(str, row['reached']))}"
     left = int(row["of"]) - (int(row["generation"]) + 1)
     return text + (f"  stage ETA {duration(eta)}" if left > 0 else "  stage done")

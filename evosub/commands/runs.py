@@ -63,6 +63,8 @@ def _report(summary: Any) -> None:
 
 def cmd_evolve(args: argparse.Namespace) -> int:
     path = experiment_path(args.file)
+    if args.lockstep:
+        check_lockstep(args, path)
     if declares_fleet(path):  # eight ESP robots in one fleet world: evosub.commands.fleet
         return cmd_fleet_evolve(args, path)
     if declares_roles(path):  # several populations: evosub.commands.coevo
@@ -101,7 +103,8 @@ def _evolve_sweep(args: argparse.Namespace) -> int:
     out = Path(args.out or Path("runs") / f"{first.spec.name}-sweep")
     show = display(args)
     try:
-        rows = sweep(make, seeds, out, workers=args.workers, display=show)
+        rows = sweep(make, seeds, out, workers=args.workers, display=show,
+                     lockstep=args.lockstep)
     except KeyboardInterrupt:
         print(f"interrupted; continue the sweep with the same command (finished seeds are "
               f"skipped, the one in progress resumed): {out}", file=sys.stderr)
@@ -112,6 +115,19 @@ def _evolve_sweep(args: argparse.Namespace) -> int:
     for name in ("sweep.csv", "sweep.md", "fitness.png"):
         print(f"  {out / name}")
     return 0
+
+
+def check_lockstep(args: argparse.Namespace, path: Path) -> None:
+    """``--lockstep`` where it cannot run is one line (exit 2): it evolves a sweep's seeds
+    together, and co-evolution and fleets have loops of their own."""
+    if args.seeds is None:
+        raise SpecError("--lockstep", 0, "", "evolves several seeds together (expected "
+                                             "--seeds, e.g. --seeds 0-9)")
+    if declares_fleet(path) or declares_roles(path):
+        kind = "a fleet" if declares_fleet(path) else "a co-evolution"
+        raise SpecError("--lockstep", 0, "", f"{path} is {kind} experiment, which has its own "
+                                             "loop (expected a one-population experiment; "
+                                             "evolve its seeds without --lockstep)")
 
 
 def cmd_resume(args: argparse.Namespace) -> int:

@@ -32,6 +32,7 @@ from evosub.files import write_text
 from evosub.plots.fitness import fitness_png
 from evosub.run.evolve import RunSummary, evolve, resume
 from evosub.run.folder import RunError, RunFolder
+from evosub.run.lockstep import evolve_lockstep
 from evosub.spec.experiment import Experiment
 
 SWEEP_FILE = "sweep.json"
@@ -98,11 +99,14 @@ def sweep(
     out: str | Path,
     workers: int = 1,
     display: ProgressDisplay | None = None,
+    lockstep: bool = False,
 ) -> list[dict[str, Any]]:
     """Evolve one run per seed into ``out/seed-S`` (``make(S)`` gives seed S's experiment),
     skipping finished seeds and resuming started ones; write the summary; return its rows.
 
-    ``display`` shows each seed's progress, its lines prefixed by the seed."""
+    ``display`` shows each seed's progress, its lines prefixed by the seed. With ``lockstep``
+    the seeds left are evolved together (:mod:`evosub.run.lockstep`): the same run folders,
+    one evaluation per generation for all of them."""
     show = ProgressDisplay(quiet=True) if display is None else display
     progress = show.evolution
     out = Path(out)
@@ -117,7 +121,10 @@ def sweep(
     asked = list(dict.fromkeys([*(state["seeds"] if state else []), *seeds]))
     out.mkdir(parents=True, exist_ok=True)
     _write_state(out, first.spec.name, asked, finished)
-    for k, seed in enumerate(seeds):
+    if lockstep:
+        _lockstep(make, seeds, out, finished, workers, show)
+        _write_state(out, first.spec.name, asked, finished)
+    for k, seed in enumerate([] if lockstep else seeds):
         show.prefix = ""
         where = f"seed {seed} ({k + 1}/{len(seeds)})"
         announce = show.line
@@ -125,7 +132,7 @@ def sweep(
             announce(f"{where}: finished before, skipped")
             continue
         folder = RunFolder(seed_folder(out, seed))
-        if folder.exists() and folder.checkpoints.is_dir() and any(folder.checkpoints.iterdir()):
+        if _started(folder):
             announce(f"{where}: resuming {folder.path}")
             show.prefix = f"seed {seed}: "
             summary = resume(folder.path, workers=workers, progress=progress)
@@ -140,6 +147,32 @@ def sweep(
     rows = [{"seed": int(s), **finished[str(s)]} for s in asked if str(s) in finished]
     write_summary(out, first.spec.name, rows)
     return rows
+
+
+def _started(folder: RunFolder) -> bool:
+    """Whether a seed's folder holds a run to resume (a checkpoint), not one to start."""
+    return folder.exists() and folder.checkpoints.is_dir() and any(folder.checkpoints.iterdir())
+
+
+def _lockstep(make: Callable[[int], Experiment], seeds: list[int], out: Path,
+              finished: dict[str, Any], workers: int, show: ProgressDisplay) -> None:
+    """The seeds not ``finished`` evolved (or resumed) in lockstep; their results added."""
+    left = [s for s in seeds if str(s) not in finished]
+    for seed in seeds:
+        if str(seed) in finished:
+            show.line(f"seed {seed}: finished before, skipped")
+    if not left:
+        return
+    jobs = []
+    for seed in left:
+        folder = RunFolder(seed_folder(out, seed))
+        jobs.append((folder.path, None if _started(folder) else make(seed)))
+    resumed = [str(s) for s, (_, e) in zip(left, jobs, strict=True) if e is None]
+    show.line(f"seeds {', '.join(map(str, left))} in lockstep into {out}"
+              + (f" (resuming seed {', '.join(resumed)})" if resumed else ""))
+    summaries = evolve_lockstep(jobs, workers=workers, progress=show.evolution)
+    for seed, summary in zip(left, summaries, strict=True):
+        finished[str(seed)] = _result(summary)
 
 
 def _result(summary: RunSummary) -> dict[str, Any]:

@@ -55,13 +55,18 @@ class Chunk:
     """Some individuals of one generation: indices into the population and their genes.
 
     ``worlds`` are the indices of the training worlds to play in (default: those of the
-    generation, :meth:`~evosub.run.setup.EvalSetup.generation_worlds`).
+    generation, :meth:`~evosub.run.setup.EvalSetup.generation_worlds`). Runs evolved in
+    lockstep (:mod:`evosub.run.lockstep`) share one chunk: ``run_seeds`` and ``generations``
+    then give each individual's own run seed and generation (default: the setup's run seed and
+    ``generation`` for all), so its episodes are seeded exactly as in its run alone.
     """
 
     generation: int
     individuals: np.ndarray  # (n,) int
     genes: np.ndarray  # (n, L)
     worlds: tuple[int, ...] | None = None
+    run_seeds: np.ndarray | None = None  # (n,) int
+    generations: np.ndarray | None = None  # (n,) int
 
 
 @dataclass(frozen=True, eq=False)
@@ -207,15 +212,17 @@ class ChunkEvaluator:
         rows, seed = self.setup.episodes_per_genome, self.setup.run_seed
         epochs = self.setup.plan.epochs
         genes = np.repeat(np.asarray(chunk.genes, dtype=np.float64), rows, axis=0)
+        n = len(chunk.individuals)
+        run_seeds = [seed] * n if chunk.run_seeds is None else chunk.run_seeds
+        generations = [chunk.generation] * n if chunk.generations is None else chunk.generations
         seeds = [
-            episode_seed(seed, chunk.generation, int(i), r)
-            for i in chunk.individuals
+            episode_seed(int(s), int(g), int(i), r)
+            for i, s, g in zip(chunk.individuals, run_seeds, generations, strict=True)
             for r in range(rows)
         ]
         epoch_of = [r % epochs for _ in chunk.individuals for r in range(rows)]
         worlds = (self.setup.generation_worlds(chunk.generation) if chunk.worlds is None
                   else chunk.worlds)
-        n = len(chunk.individuals)
         parts, errors = [], []
         for i, w in enumerate(worlds):  # the same seeds in every world: one world alone is a
             # plain run
@@ -237,6 +244,16 @@ def evaluator_for(setup: Any) -> Any:
 def _offset(tick: Tick, base: int) -> Tick:
     """``tick`` for one world of a chunk: the episodes of the worlds before it come first."""
     return lambda done: tick(base + done)
+
+
+@dataclass(frozen=True, eq=False)
+class Part:
+    """One run's genomes in a generation evaluated for several runs at once (lockstep)."""
+
+    genes: np.ndarray  # (N, L)
+    generation: int
+    run_seed: int
+    worlds: tuple[int, ...]  # the run's generation worlds
 
 
 class Evaluator:
@@ -265,13 +282,51 @@ class Evaluator:
         worlds = 1 if self.setup is None else len(self.setup.generation_worlds(generation))
         total = n * self.rows * worlds
         tick = None if progress is None else (lambda done: progress(done, total))
+        fitness, errors = self._map(chunks, tick, f"generation {generation}")
+        stop_if_all_failed(fitness, errors, f"generation {generation}")
+        return fitness
+
+    def evaluate_parts(self, parts: list[Part],
+                       progress: Callable[[float, int], None] | None = None) -> list[np.ndarray]:
+        """Raw fitness of each part (as :meth:`evaluate` gives it for that run alone), with
+        the parts that play in the same worlds evaluated as one population, split over the
+        workers as one; each row keeps its run's seed and generation (:class:`Chunk`), so
+        its episodes are those of its run alone."""
+        groups: dict[tuple[int, ...], list[int]] = {}
+        for k, part in enumerate(parts):
+            groups.setdefault(part.worlds, []).append(k)
+        total = sum(len(p.genes) * self.rows * len(p.worlds) for p in parts)
+        out: list[np.ndarray] = [np.empty(0)] * len(parts)
+        done = 0
+        for worlds, members in groups.items():
+            sizes = [len(parts[k].genes) for k in members]
+            genes = np.concatenate([parts[k].genes for k in members], axis=0)
+            individuals = np.concatenate([np.arange(s) for s in sizes])
+            seeds = np.repeat([parts[k].run_seed for k in members], sizes)
+            generations = np.repeat([parts[k].generation for k in members], sizes)
+            n = genes.shape[0]
+            chunks = [Chunk(int(generations[idx[0]]), individuals[idx], genes[idx], worlds,
+                            seeds[idx], generations[idx])
+                      for idx in np.array_split(np.arange(n), min(self.backend.workers, n))
+                      if idx.size]
+            base = done
+            tick = None if progress is None else (lambda d, b=base: progress(b + d, total))
+            fitness, errors = self._map(chunks, tick, "a lockstep generation")
+            for k, piece in zip(members, np.split(fitness, np.cumsum(sizes)[:-1]), strict=True):
+                out[k] = piece
+                stop_if_all_failed(piece, errors, f"generation {parts[k].generation} of run "
+                                                  f"seed {parts[k].run_seed}")
+            done += fitness.size
+        return out
+
+    def _map(self, chunks: list[Chunk], tick: Tick | None,
+             what: str) -> tuple[np.ndarray, list[str]]:
+        """The chunks' fitness, in order, and their errors (logged here)."""
         results = self.backend.map(chunks, tick)
         errors = [error for result in results for error in result.errors]
         for error in errors:
-            logger.error("generation %d: an evaluation failed:\n%s", generation, error)
-        fitness = np.concatenate([r.fitness for r in results], axis=0)
-        stop_if_all_failed(fitness, errors, f"generation {generation}")
-        return fitness
+            logger.error("%s: an evaluation failed:\n%s", what, error)
+        return np.concatenate([r.fitness for r in results], axis=0), errors
 
     def close(self) -> None:
         self.backend.close()

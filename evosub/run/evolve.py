@@ -189,13 +189,22 @@ class Run:
                 self._run_stage(evaluator)
                 if self.stage + 1 == len(self.spec.stages):
                     break
-                self.stage += 1
-                self.validated = None  # a stage's champion is of its own genome layout
-                self.optimiser = make_optimiser(
-                    self.experiment, self.maps[self.stage], self.stage, self.optimiser
-                )
+                self.next_stage()
         finally:
             evaluator.close()
+        return self.finish()
+
+    def next_stage(self) -> None:
+        """Move on to the next stage: its optimiser starts from this stage's (its champion or
+        final population, as the experiment says)."""
+        self.stage += 1
+        self.validated = None  # a stage's champion is of its own genome layout
+        self.optimiser = make_optimiser(
+            self.experiment, self.maps[self.stage], self.stage, self.optimiser
+        )
+
+    def finish(self) -> RunSummary:
+        """Close the run (:meth:`_finish`) and say what it did."""
         self._finish()
         best = self.champion()
         reached = [r["target_reached_at"] for r in self.metrics if "target_reached_at" in r]
@@ -251,69 +260,132 @@ class Run:
         logger.info("target %g reached by genome %d of generation %d: %d evaluations", target,
                     first, self.metrics[-1]["generation"], at)
 
-    def _run_stage(self, evaluator: Evaluator) -> None:
+    def stage_work(self) -> StageWork | None:
+        """What evaluating the stage in progress needs (``None``: nothing left to do in it)."""
         spec, stage = self.spec, self.spec.stages[self.stage]
         if self.optimiser is None:
             self.optimiser = make_optimiser(
                 self.experiment, self.maps[self.stage], self.stage, None
             )
-        optimiser = self.optimiser
         budget = int(stage.generations or 0)
-        if optimiser.generation >= budget or self._reached_target():
-            return
+        if not self.wants_generation(budget):
+            return None
         setup = stage_setup(self.experiment, self.stage, gmap=self.maps[self.stage])
         controller = setup.controller()  # writes champion.json: no world needed
-        evaluator.configure(setup)
         check = spec.evolution.validation
         validator = None if check is None else Validator(
             setup, check, spec.evolution.aggregate, self.stage)
+        return StageWork(setup, controller, validator, budget)
+
+    def wants_generation(self, budget: int) -> bool:
+        """Whether the stage goes on: budget left and ``evolution.target`` not reached."""
+        assert self.optimiser is not None
+        return self.optimiser.generation < budget and not self._reached_target()
+
+    def _run_stage(self, evaluator: Evaluator) -> None:
+        work = self.stage_work()
+        if work is None:
+            return
+        evaluator.configure(work.setup)
         try:
-            self._generations(evaluator, validator, controller, budget, setup)
+            self._generations(evaluator, work)
         finally:
-            if validator is not None:
-                validator.close()
+            work.close()
         self.plot()
 
-    def _generations(self, evaluator: Evaluator, validator: Validator | None,
-                     controller: Controller, budget: int, setup: EvalSetup) -> None:
-        spec, stage = self.spec, self.spec.stages[self.stage]
-        optimiser = self.optimiser
-        assert optimiser is not None
-        while optimiser.generation < budget and not self._reached_target():
+    def _generations(self, evaluator: Evaluator, work: StageWork) -> None:
+        stage = self.spec.stages[self.stage]
+        while self.wants_generation(work.budget):
             start = time.perf_counter()
-            genes = optimiser.ask()
-            generation = len(self.metrics)
-            raw = evaluator.evaluate(genes, generation, self._tick(stage.name, budget))
-            worlds = setup.generation_worlds(generation)
-            fitness = aggregate_fitness(raw.reshape(len(genes), len(worlds), -1),
-                                        environments=setup.world_reduction(),
-                                        trials=spec.evolution.aggregate)
-            stats = optimiser.tell(fitness)
-            done = self.metrics[-1]["total_evaluations"] if self.metrics else 0
-            self.metrics.append({
-                "stage": stage.name, "generation": stats.generation, "best": stats.best,
-                "mean": stats.mean, "median": stats.median, "std": stats.std,
-                "evaluations": int(raw.size), "total_evaluations": int(done + raw.size),
-                "nonfinite": stats.n_nonfinite,
-            })
-            if setup.world_aggregate == "random":
-                self.metrics[-1]["world"] = worlds[0]
-            if validator is not None and self._validates(stats.generation, budget):
-                checked, self.validated, errors = validator.validate(
-                    genes, fitness, stats.generation, self.validated)
-                for error in errors:
-                    logger.error("generation %d: a validation episode failed:\n%s",
-                                 stats.generation, error)
-                self.metrics[-1].update(checked)
-            seconds = time.perf_counter() - start  # the whole generation, validation included
-            self.elapsed += seconds
-            self.metrics[-1]["seconds"] = seconds
-            if self._reached_target():  # for the first time: the loop stops here
-                self._record_target(fitness, raw.shape[1], done)
-            self._checkpoint()
-            self._champion(controller)
-            if self.progress is not None:
-                self.progress({**self.metrics[-1], "of": budget, "best_ever": stats.best_ever})
+            genes, generation = self.ask()
+            raw = evaluator.evaluate(genes, generation, self._tick(stage.name, work.budget))
+            told = self.tell(genes, raw, work)
+            if self.validation_due(told, work):
+                assert work.validator is not None
+                checked, validated, errors = work.validator.validate(
+                    genes, told.fitness, told.stats.generation, self.validated)
+                self.take_validation(checked, validated, errors)
+            self.close_generation(told, work, time.perf_counter() - start)
+
+    # one generation in three parts, so that several runs can share its evaluation
+    # (evosub.run.lockstep): ask, evaluate (the caller), tell; validate (the caller); close
+    def ask(self) -> tuple[np.ndarray, int]:
+        """The genomes to evaluate, and the generation number seeding their episodes."""
+        assert self.optimiser is not None
+        return self.optimiser.ask(), len(self.metrics)
+
+    def tell(self, genes: np.ndarray, raw: np.ndarray, work: StageWork) -> Told:
+        """Aggregate the raw fitness, tell the optimiser, and start the generation's row."""
+        spec, stage, optimiser = self.spec, self.spec.stages[self.stage], self.optimiser
+        assert optimiser is not None
+        generation = len(self.metrics)
+        worlds = work.setup.generation_worlds(generation)
+        fitness = aggregate_fitness(raw.reshape(len(genes), len(worlds), -1),
+                                    environments=work.setup.world_reduction(),
+                                    trials=spec.evolution.aggregate)
+        stats = optimiser.tell(fitness)
+        done = self.metrics[-1]["total_evaluations"] if self.metrics else 0
+        self.metrics.append({
+            "stage": stage.name, "generation": stats.generation, "best": stats.best,
+            "mean": stats.mean, "median": stats.median, "std": stats.std,
+            "evaluations": int(raw.size), "total_evaluations": int(done + raw.size),
+            "nonfinite": stats.n_nonfinite,
+        })
+        if work.setup.world_aggregate == "random":
+            self.metrics[-1]["world"] = worlds[0]
+        return Told(genes, fitness, stats, done, raw.shape[1])
+
+    def validation_due(self, told: Told, work: StageWork) -> bool:
+        """Whether this generation's best are re-checked (``evolution.validation``)."""
+        return work.validator is not None and self._validates(told.stats.generation,
+                                                              work.budget)
+
+    def take_validation(self, checked: dict[str, float], validated: ValidatedChampion | None,
+                        errors: list[str]) -> None:
+        """Record what the validation of this generation's best found."""
+        self.validated = validated
+        for error in errors:
+            logger.error("generation %d: a validation episode failed:\n%s",
+                         self.metrics[-1]["generation"], error)
+        self.metrics[-1].update(checked)
+
+    def close_generation(self, told: Told, work: StageWork, seconds: float) -> None:
+        """Finish the generation's row (``seconds``: its share of the wall time, validation
+        included), note the target, checkpoint, write the champion, report progress."""
+        self.elapsed += seconds
+        self.metrics[-1]["seconds"] = seconds
+        if self._reached_target():  # for the first time: the loop stops here
+            self._record_target(told.fitness, told.rows, told.done)
+        self._checkpoint()
+        self._champion(work.controller)
+        if self.progress is not None:
+            self.progress({**self.metrics[-1], "of": work.budget,
+                           "best_ever": told.stats.best_ever})
+
+
+@dataclass(frozen=True, eq=False)
+class StageWork:
+    """What a run evaluates its stage in progress with (:meth:`Run.stage_work`)."""
+
+    setup: EvalSetup
+    controller: Controller
+    validator: Validator | None
+    budget: int
+
+    def close(self) -> None:
+        if self.validator is not None:
+            self.validator.close()
+
+
+@dataclass(frozen=True, eq=False)
+class Told:
+    """A generation told to the optimiser (:meth:`Run.tell`)."""
+
+    genes: np.ndarray
+    fitness: np.ndarray
+    stats: Any  # the optimiser's GenerationStats
+    done: int  # evaluations before this generation
+    rows: int  # episodes per genome
 
 
 def evolve(experiment: Experiment, out: str | Path, workers: int = 1,
@@ -349,6 +421,19 @@ def resume(out: str | Path, workers: int = 1, generations: int | None = None,
 def _resume(folder: RunFolder, experiment: Experiment, workers: int, generations: int | None,
             progress: Progress | None, backend: str, address: str | None) -> RunSummary:
     folder.refuse_if_finished(generations)
+    run, started = resumable_run(folder, experiment, workers, generations, progress, backend,
+                                 address)
+    with _log_to(folder):
+        continue_run(run, started)
+        return run.run()
+
+
+def resumable_run(folder: RunFolder, experiment: Experiment, workers: int,
+                  generations: int | None, progress: Progress | None, backend: str,
+                  address: str | None) -> tuple[Run, bool]:
+    """The :class:`Run` that continues the run in ``folder`` (whose lock the caller holds),
+    ``generations`` applied as :func:`resume` says; and whether it has a checkpoint to
+    restore (:func:`continue_run`)."""
     started = folder.has_checkpoint()  # no checkpoint at all: killed before the first one
     ckpt_stage = int(folder.load_checkpoint().meta.get("stage", 0)) if started else 0  # bad: stop
     folder.unmark_finished()
@@ -359,14 +444,17 @@ def _resume(folder: RunFolder, experiment: Experiment, workers: int, generations
         evolution = replace(spec.evolution, generations=generations)
         experiment = replace(experiment, spec=replace(spec, stages=stages, evolution=evolution))
         folder.write_spec(dump(experiment.spec))
-    with _log_to(folder):
-        run = Run(experiment, folder, workers, progress, backend, address)
-        if started:
-            run.restore()
-        else:  # spec.yaml is all the run left: it starts again, and seeds make it the same run
-            folder.remove_partial_writes()
-            logger.info("no checkpoint yet: starting the run from its first generation")
-        return run.run()
+    return Run(experiment, folder, workers, progress, backend, address), started
+
+
+def continue_run(run: Run, started: bool) -> None:
+    """Restore ``run`` from its newest good checkpoint, or — killed before writing one — let
+    it start again from its first generation (its spec.yaml and seed make it the same run)."""
+    if started:
+        run.restore()
+    else:  # spec.yaml is all the run left: it starts again, and seeds make it the same run
+        run.folder.remove_partial_writes()
+        logger.info("no checkpoint yet: starting the run from its first generation")
 
 
 class _log_to:  # noqa: N801 - used as a context manager, reads like a function

@@ -69,20 +69,8 @@ class Validator:
     def score(self, genes: np.ndarray, evaluator: ChunkEvaluator | None = None
               ) -> tuple[np.ndarray, list[str]]:
         """``(K,)`` validation scores of genomes ``(K, L)`` and any evaluation errors."""
-        k, rows = genes.shape[0], len(self._entropy)
-        repeated = np.repeat(np.asarray(genes, dtype=np.float64), rows, axis=0)
-        parts, errors = [], []
-        # every training world (under ``random`` too: a champion is judged on all of them)
-        for world in range(len(self.setup.training_worlds)):
-            seeds = [np.random.SeedSequence(e) for _ in range(k) for e in self._entropy]
-            raw, more = (evaluator or self._evaluator).fitness_for_seeds(
-                repeated, seeds, self._epochs * k, world=world)
-            parts.append(raw.reshape(k, 1, rows))
-            errors += more
-        fitness = aggregate_fitness(np.concatenate(parts, axis=1),
-                                    environments=self.setup.world_reduction(),
-                                    trials=self.aggregate)
-        return fitness, errors
+        scores, errors = score_many([self], [genes], evaluator)
+        return scores[0], errors
 
     def validate(
         self, genes: np.ndarray, fitness: np.ndarray, generation: int,
@@ -95,25 +83,70 @@ class Validator:
         engine, the same validation episodes on both (training fitness minus validation score
         when the engines are the same: what luck gave them)}, the best so far, errors)``.
         """
-        ranked = np.where(np.isfinite(fitness), fitness, -np.inf)
-        top = np.argsort(-ranked, kind="stable")[: self.spec.top]
-        scores, errors = self.score(genes[top])
-        if self._training is None:
-            reference = ranked[top]
-        else:
-            reference, more = self.score(genes[top], self._training)
-            errors += more
-        finite = np.isfinite(scores) & np.isfinite(reference)
-        gap = float(np.mean(reference[finite] - scores[finite])) if finite.any() else np.nan
-        metrics = {"validation": float(scores[0]), "transfer_gap": gap}
-        candidates = np.where(np.isfinite(scores), scores, -np.inf)
-        j = int(np.argmax(candidates))
-        if np.isfinite(candidates[j]) and (best is None or candidates[j] > best.validation):
-            best = ValidatedChampion(genes[top[j]].copy(), float(candidates[j]),
-                                     float(ranked[top[j]]), generation)
-        return metrics, best, errors
+        results, errors = validate_many([self], [genes], [fitness], [generation], [best])
+        return (*results[0], errors)
 
     def close(self) -> None:
         self._evaluator.close()
         if self._training is not None:
             self._training.close()
+
+
+def score_many(validators: list[Validator], genes: list[np.ndarray],
+               evaluator: ChunkEvaluator | None = None) -> tuple[list[np.ndarray], list[str]]:
+    """Validation scores of each validator's genomes, all in one batch per world (runs in
+    lockstep, :mod:`evosub.run.lockstep`: each validator is one run's, with its run seed's
+    episodes; their setups are the same otherwise). ``evaluator`` defaults to the first
+    validator's (the validation engine's)."""
+    first = validators[0]
+    rows = len(first._entropy)
+    repeated = np.repeat(np.concatenate([np.asarray(g, dtype=np.float64) for g in genes]),
+                         rows, axis=0)
+    epochs = [e for v, g in zip(validators, genes, strict=True) for _ in range(len(g))
+              for e in v._epochs]
+    parts, errors = [], []
+    # every training world (under ``random`` too: a champion is judged on all of them)
+    for world in range(len(first.setup.training_worlds)):
+        seeds = [np.random.SeedSequence(e) for v, g in zip(validators, genes, strict=True)
+                 for _ in range(len(g)) for e in v._entropy]
+        raw, more = (evaluator or first._evaluator).fitness_for_seeds(
+            repeated, seeds, epochs, world=world)
+        parts.append(raw.reshape(-1, 1, rows))
+        errors += more
+    raw = np.concatenate(parts, axis=1)
+    sizes = np.cumsum([len(g) for g in genes])[:-1]
+    return [aggregate_fitness(piece, environments=first.setup.world_reduction(),
+                              trials=first.aggregate)
+            for piece in np.split(raw, sizes)], errors
+
+
+def validate_many(
+    validators: list[Validator], genes: list[np.ndarray], fitness: list[np.ndarray],
+    generations: list[int], bests: list[ValidatedChampion | None],
+) -> tuple[list[tuple[dict[str, float], ValidatedChampion | None]], list[str]]:
+    """:meth:`Validator.validate` for several runs' generations at once (one batch per world
+    and engine); ``(metrics, best)`` of each, and the errors of all."""
+    first = validators[0]
+    ranked = [np.where(np.isfinite(f), f, -np.inf) for f in fitness]
+    tops = [np.argsort(-r, kind="stable")[: v.spec.top]
+            for v, r in zip(validators, ranked, strict=True)]
+    chosen = [g[t] for g, t in zip(genes, tops, strict=True)]
+    scores, errors = score_many(validators, chosen)
+    if first._training is None:
+        references = [r[t] for r, t in zip(ranked, tops, strict=True)]
+    else:
+        references, more = score_many(validators, chosen, first._training)
+        errors += more
+    out = []
+    for k, (top, score, reference) in enumerate(zip(tops, scores, references, strict=True)):
+        finite = np.isfinite(score) & np.isfinite(reference)
+        gap = float(np.mean(reference[finite] - score[finite])) if finite.any() else np.nan
+        metrics = {"validation": float(score[0]), "transfer_gap": gap}
+        candidates = np.where(np.isfinite(score), score, -np.inf)
+        j = int(np.argmax(candidates))
+        best = bests[k]
+        if np.isfinite(candidates[j]) and (best is None or candidates[j] > best.validation):
+            best = ValidatedChampion(genes[k][top[j]].copy(), float(candidates[j]),
+                                     float(ranked[k][top[j]]), generations[k])
+        out.append((metrics, best))
+    return out, errors
