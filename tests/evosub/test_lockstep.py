@@ -105,7 +105,8 @@ def test_a_run_reaching_the_target_drops_out_and_random_worlds_are_per_run(tmp_p
                      "--set", f"evolution.target={target!r}", *extra, "-q"]) == 0
         runs[name] = out
     rows = {s: metrics(runs["lockstep"] / f"seed-{s}") for s in SEEDS}
-    assert len(rows[leader]) == 1 and rows[leader][0]["target_reached_at"]
+    assert len(rows[leader]) == 1
+    assert "target_reached_at" in checkpoint(runs["lockstep"] / f"seed-{leader}")[0]["metrics"][0]
     assert max(len(rows[s]) for s in SEEDS) > 1  # the others went on without it
     assert len({r[0]["world"] for r in rows.values()}) > 1  # one generation, several worlds
     for seed in SEEDS:
