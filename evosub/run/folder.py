@@ -321,23 +321,29 @@ class RunFolder:
     def load_checkpoint(self) -> Checkpoint:
         """The newest checkpoint that passes its checks; damaged newer ones are logged.
 
+        The damaged ones are logged only once an older one is found usable: when none is, the
+        error alone names each one's problem, so a user reads one line, not a warning per file
+        and then the same news again.
+
         Raises:
             RunError: no checkpoint at all, or none usable (each one's problem named).
         """
         indices = self._indices()
         if not indices:
             raise RunError(self.checkpoints, "no checkpoint to resume from (is this a run folder?)")
-        problems = []
+        problems: list[tuple[int, ValueError]] = []
         for index in reversed(indices):
             try:
                 ckpt = self._read(index)
             except ValueError as exc:
-                problems.append(f"ckpt-{index:06d}: {exc}")
-                logger.warning("checkpoint ckpt-%06d is unusable: %s; trying an older one",
-                               index, exc)
+                problems.append((index, exc))
                 continue
+            for bad, exc in problems:
+                logger.warning("checkpoint ckpt-%06d is unusable: %s; resuming from ckpt-%06d",
+                               bad, exc, index)
             return ckpt
-        raise RunError(self.checkpoints, "no usable checkpoint: " + "; ".join(problems))
+        raise RunError(self.checkpoints, "no usable checkpoint: " + "; ".join(
+            f"ckpt-{index:06d}: {exc}" for index, exc in problems))
 
     # ---------------------------------------------------------------- champion
     def write_champion(self, record: Mapping[str, Any]) -> Path:

@@ -109,9 +109,9 @@ def test_every_checkpoint_damaged_is_a_one_line_error(tmp_path, capsys):
     path.write_text(json.dumps(data))
     assert main(["resume", str(out), "--generations", "2"]) == 2  # a finished run, continued
     err = capsys.readouterr().err.strip().splitlines()
-    assert err[-1].startswith(f"{out / 'checkpoints'}: no usable checkpoint: ckpt-000001: "
-                              "checksum mismatch")
-    assert not any("Traceback" in line for line in err)
+    assert len(err) == 1, err  # no warning per damaged file before the error that names them
+    assert err[0].startswith(f"{out / 'checkpoints'}: no usable checkpoint: ckpt-000001: "
+                             "checksum mismatch")
     assert (out / "finished.json").exists()  # the failed resume left the run as it was
 
 
