@@ -250,3 +250,23 @@ def test_champion_json_loads_with_numpy_and_networkx_alone(four):
     assert done.returncode == 0, done.stderr
     first, second = json.loads(done.stdout)
     assert first == second
+
+
+def test_nothing_in_a_run_folder_is_a_pickle(four):
+    """Every file a run writes is text (JSON, YAML, CSV, a log), a PNG, or an NPZ of plain
+    arrays that numpy loads with pickles refused: a run folder from someone else runs no code
+    when it is read (docs/evolution.md, "A run folder from someone else")."""
+    files = [p for p in four.rglob("*") if p.is_file() and p.name != ".lock"]  # flock, empty
+    assert (four / ".lock").stat().st_size == 0
+    kinds = {p.suffix for p in files}
+    assert {".json", ".yaml", ".csv", ".png", ".npz"} <= kinds, kinds
+    assert kinds <= {".json", ".yaml", ".csv", ".png", ".npz", ".log"}, kinds
+    for path in files:
+        head = path.read_bytes()[:2]
+        assert not head.startswith(b"\x80"), path  # every pickle protocol from 2 on
+        if path.suffix == ".npz":
+            with np.load(path, allow_pickle=False) as arrays:
+                for name in arrays.files:
+                    assert arrays[name].dtype != object, (path, name)
+        elif path.suffix in {".json", ".yaml", ".csv", ".log"}:
+            path.read_text(encoding="utf-8")
