@@ -15,7 +15,7 @@ import time
 import numpy as np
 
 from evosub.commands.runs import prepare_experiment
-from evosub.run.evaluate import Chunk, ChunkEvaluator
+from evosub.run.evaluate import Chunk, ChunkEvaluator, ChunkResult
 from evosub.run.optimisers import make_optimiser
 from evosub.run.setup import stage_setup
 
@@ -28,15 +28,25 @@ def rate(name: str, engine: str, generations: int) -> tuple[float, float]:
     genes = make_optimiser(experiment, setup.gmap, 0, None).ask()
     evaluator = ChunkEvaluator(setup)
     try:
-        evaluator.evaluate(Chunk(0, np.arange(len(genes)), genes))  # compile, build the world
+        _checked(evaluator.evaluate(Chunk(0, np.arange(len(genes)), genes)))  # compile, build
         start = time.process_time()
-        for g in range(generations):
-            evaluator.evaluate(Chunk(1 + g, np.arange(len(genes)), genes))
+        results = [evaluator.evaluate(Chunk(1 + g, np.arange(len(genes)), genes))
+                   for g in range(generations)]
         seconds = time.process_time() - start
+        for result in results:
+            _checked(result)
     finally:
         evaluator.close()
     evaluations = generations * len(genes) * setup.episodes_per_genome
     return evaluations / seconds, evaluations * setup.plan.steps / seconds
+
+
+def _checked(result: ChunkResult) -> None:
+    """A failed evaluation is NaN and fast: a rate measured over failures would be nonsense
+    (an editable install that predates a new package once gave "261x"), so stop instead."""
+    if result.errors or not np.isfinite(result.fitness).all():
+        raise SystemExit("evolve_engines: an evaluation failed, no rate measured:\n"
+                         + (result.errors[0] if result.errors else "non-finite fitness"))
 
 
 def main(argv: list[str] | None = None) -> int:
