@@ -57,15 +57,21 @@ def _mulhi(a: np.uint64, b: np.uint64) -> np.uint64:
     return a_hi * b_hi + (t >> _S32) + (w1 >> _S32)
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def lcg_step(hi: np.uint64, lo: np.uint64, inc_hi: np.uint64,
+             inc_lo: np.uint64) -> tuple[np.uint64, np.uint64]:
+    """One step of PCG64's 128-bit LCG, ``state * MULT + inc``: the new (high, low) words."""
+    new_lo = lo * _MULT_LO
+    new_hi = _mulhi(lo, _MULT_LO) + lo * _MULT_HI + hi * _MULT_LO
+    out_lo = new_lo + inc_lo
+    carry = _ONE if out_lo < new_lo else _ZERO
+    return new_hi + inc_hi + carry, out_lo
+
+
 @njit(cache=True, error_model="numpy")
 def next_double(st: np.ndarray) -> float:
     """Advance ``st`` (4 ``uint64``) and return numpy's ``random()`` double in [0, 1)."""
-    s_hi, s_lo, i_hi, i_lo = st[0], st[1], st[2], st[3]
-    lo = s_lo * _MULT_LO
-    hi = _mulhi(s_lo, _MULT_LO) + s_lo * _MULT_HI + s_hi * _MULT_LO
-    new_lo = lo + i_lo
-    carry = _ONE if new_lo < lo else _ZERO
-    new_hi = hi + i_hi + carry
+    new_hi, new_lo = lcg_step(st[0], st[1], st[2], st[3])
     st[0], st[1] = new_hi, new_lo
     x = new_hi ^ new_lo
     rot = new_hi >> _S58

@@ -18,27 +18,12 @@ from collections.abc import Sequence
 import numpy as np
 from numba import njit
 
-from evosub.worlds.kinematic.rng import _MULT_HI, _MULT_LO, _mulhi
+from evosub.worlds.kinematic.rng import _M32, _ONE, _S32, _ZERO, lcg_step
 
 _INIT_B = np.uint64(0x8B51F9DD)  # numpy's SeedSequence.generate_state constants
 _MULT_B = np.uint64(0x58F38DED)
-_M32 = np.uint64(0xFFFFFFFF)
 _S16 = np.uint64(16)
-_S32 = np.uint64(32)
 _S63 = np.uint64(63)
-_ONE = np.uint64(1)
-_ZERO = np.uint64(0)
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _lcg(hi: np.uint64, lo: np.uint64, inc_hi: np.uint64,
-         inc_lo: np.uint64) -> tuple[np.uint64, np.uint64]:
-    """One step of PCG64's 128-bit LCG: ``state * MULT + inc``."""
-    new_lo = lo * _MULT_LO
-    new_hi = _mulhi(lo, _MULT_LO) + lo * _MULT_HI + hi * _MULT_LO
-    out_lo = new_lo + inc_lo
-    carry = _ONE if out_lo < new_lo else _ZERO
-    return new_hi + inc_hi + carry, out_lo
 
 
 @njit(cache=True, error_model="numpy")
@@ -59,10 +44,10 @@ def states_from_pools(pools: np.ndarray, out: np.ndarray) -> None:
         i_hi, i_lo = words[4] | (words[5] << _S32), words[6] | (words[7] << _S32)
         inc_hi = (i_hi << _ONE) | (i_lo >> _S63)  # pcg64_srandom_r: inc = 2 * initseq + 1
         inc_lo = (i_lo << _ONE) | _ONE
-        hi, lo = _lcg(_ZERO, _ZERO, inc_hi, inc_lo)
+        hi, lo = lcg_step(_ZERO, _ZERO, inc_hi, inc_lo)
         lo2 = lo + s_lo
         hi = hi + s_hi + (_ONE if lo2 < lo else _ZERO)
-        hi, lo = _lcg(hi, lo2, inc_hi, inc_lo)
+        hi, lo = lcg_step(hi, lo2, inc_hi, inc_lo)
         out[p, 0], out[p, 1], out[p, 2], out[p, 3] = hi, lo, inc_hi, inc_lo
 
 
