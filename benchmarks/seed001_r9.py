@@ -3,7 +3,7 @@
     python benchmarks/seed001_r9.py curves runs/r9_avoid_10 runs/r9_switch ... --out docs/results/r9
     python benchmarks/seed001_r9.py replay runs/r9_switch/seed-0 --out docs/results/r9
     python benchmarks/seed001_r9.py check runs/r9_switch/seed-0 --episodes 10
-    python benchmarks/seed001_r9.py rl runs/r9_switch/seed-0 --out docs/results/r9
+    python benchmarks/seed001_r9.py rl runs/r9_switch/seed-* --out docs/results/r9
 
 ``curves``: the mean over a sweep's runs of the best and of the population's mean fitness per
 generation (the paper's figs. 5 and 7), and how many runs reach a fitness (2,000: every goal).
@@ -171,18 +171,27 @@ def _per_epoch(world, policy, seeds: list[int], plan) -> tuple[np.ndarray, ...]:
     return tuple(a[:, :cut].reshape(len(seeds), -1, EPOCH).sum(2) for a in (hits, reward, goals))
 
 
-def rl(run: Path, out: Path, entries: int) -> None:
-    """Q-learning during life against the evolved switcher, per learning epoch (fig. 10)."""
+def rl(runs: list[Path], out: Path, entries: int) -> None:
+    """Q-learning during life against the evolved switchers, per learning epoch (fig. 10).
+
+    The learner plays once; each champion of ``runs`` plays the same seeds. ``rl.csv`` holds
+    per epoch the learner's means and the champions' (the mean over champions of each one's mean
+    over entries); ``rl_champions.csv`` one row per champion; the figure draws the champions'
+    mean and their range (min and max of the champions' per-epoch means)."""
     learner = prepare_experiment(str(ROOT / "experiments" / "r9_qlearning.yaml"))
     plan = learner.plan()
     seeds = [1000 + i for i in range(entries)]
     with learner.make_world(entries) as world:
         rl_hits, rl_reward, rl_goals = _per_epoch(world, learner.make_controller(), seeds,
                                                   plan)
-    champion = load_champion(run)
-    with make_world(champion.setup.world, entries, learner.spec.episode.engine) as world:
-        ev_hits, ev_reward, ev_goals = _per_epoch(world, champion.controller(batch=entries),
-                                                  seeds, plan)
+    per_run = []  # each champion's (collisions, reward, goals) per epoch, means over entries
+    for run in runs:
+        champion = load_champion(run)
+        with make_world(champion.setup.world, entries, learner.spec.episode.engine) as world:
+            hits, reward, goals = _per_epoch(world, champion.controller(batch=entries), seeds,
+                                             plan)
+        per_run.append((hits.mean(0), reward.mean(0), goals.mean(0), goals.sum(1).mean()))
+    ev_hits, ev_reward, ev_goals = (np.array([r[k] for r in per_run]) for k in range(3))
     epochs = np.arange(1, rl_hits.shape[1] + 1)
     out.mkdir(parents=True, exist_ok=True)
     with (out / "rl.csv").open("w", newline="") as f:
@@ -193,12 +202,20 @@ def rl(run: Path, out: Path, entries: int) -> None:
             writer.writerow([e + 1, rl_hits[:, e].mean(), rl_reward[:, e].mean(),
                              rl_goals[:, e].mean(), ev_hits[:, e].mean(),
                              ev_reward[:, e].mean(), ev_goals[:, e].mean()])
+    with (out / "rl_champions.csv").open("w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(["run", "collisions_per_epoch", "reward_per_epoch", "goals_per_life"])
+        for run, (hits, reward, _, goals) in zip(runs, per_run, strict=True):
+            writer.writerow([str(run), hits.mean(), reward.mean(), goals])
+    label = (f"evolved switcher ({runs[0].parent.name})" if len(runs) == 1 else
+             f"evolved switchers ({runs[0].parent.name}, {len(runs)} champions: mean, range)")
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.6))
     for ax, (q, s, what) in zip(axes, ((rl_hits, ev_hits, "collisions"),
                                        (rl_reward, ev_reward, "reward"))):
         ax.plot(epochs, q.mean(0), color="#c55a11", label="Q-learning during life")
-        ax.plot(epochs, s.mean(0), color="#1f4e79",
-                label=f"evolved switcher ({run.parent.name})")
+        ax.plot(epochs, s.mean(0), color="#1f4e79", label=label)
+        if len(runs) > 1:
+            ax.fill_between(epochs, s.min(0), s.max(0), color="#1f4e79", alpha=0.2, lw=0)
         ax.set_xlabel(f"learning epoch ({EPOCH} steps)")
         ax.set_ylabel(f"{what} per epoch (mean of {entries})")
         ax.legend(fontsize=8)
@@ -207,8 +224,11 @@ def rl(run: Path, out: Path, entries: int) -> None:
     print(f"Q-learning: collisions per epoch {rl_hits[:, :half].mean():.2f} (first half) -> "
           f"{rl_hits[:, half:].mean():.2f} (second half); reward {rl_reward[:, :half].mean():.2f}"
           f" -> {rl_reward[:, half:].mean():.2f}; goals per life {rl_goals.sum(1).mean():.1f}")
-    print(f"evolved switcher: collisions per epoch {ev_hits.mean():.2f}, reward "
-          f"{ev_reward.mean():.2f}; goals per life {ev_goals.sum(1).mean():.1f}")
+    for run, (hits, reward, _, goals) in zip(runs, per_run, strict=True):
+        print(f"{run}: collisions per epoch {hits.mean():.2f}, reward {reward.mean():.2f}; "
+              f"goals per life {goals:.1f}")
+    print(f"evolved switchers ({len(runs)}): collisions per epoch {ev_hits.mean():.2f}, reward "
+          f"{ev_reward.mean():.2f}; goals per life {np.mean([r[3] for r in per_run]):.1f}")
 
 
 def main() -> None:
@@ -228,7 +248,7 @@ def main() -> None:
     k.add_argument("--episodes", type=int, default=10)
     k.add_argument("--engines", nargs="+", default=["kinematic", "pybullet"])
     q = sub.add_parser("rl")
-    q.add_argument("run", type=Path)
+    q.add_argument("runs", nargs="+", type=Path, help="switching runs whose champions play")
     q.add_argument("--entries", type=int, default=10)
     for p in (c, r, q):
         p.add_argument("--out", type=Path, default=ROOT / "docs" / "results" / "r9")
@@ -240,7 +260,7 @@ def main() -> None:
     elif args.what == "replay":
         replay(args.run, args.out, args.seed, args.engine)
     else:
-        rl(args.run, args.out, args.entries)
+        rl(args.runs, args.out, args.entries)
 
 
 if __name__ == "__main__":
