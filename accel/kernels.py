@@ -14,12 +14,8 @@ the kernels compute those two themselves). So the step is
 4. numpy: ``exp`` of the avoid learner's shifted logits, for the entries it drives;
 5. :func:`sample`: its softmax, its draw and its wheels.
 
-Every sum is numpy's: :func:`pairwise` is the order in which numpy adds a short row (below 8
-values one by one; from 8 on, 8 running sums over the whole blocks of 8, combined pairwise,
-then the rest one by one), so the kernels' numbers are the numpy path's bit for bit. Minimum,
-maximum and comparisons follow numpy's NaN rules (a NaN propagates; a comparison with NaN is
-false). Helpers live in this file, not imported: numba's cache does not notice edits to another
-module that a cached kernel inlined.
+Every sum, minimum, maximum and comparison is numpy's, done the way numpy does it
+(:mod:`evosub.accel.exact`), so the kernels' numbers are the numpy path's bit for bit.
 """
 
 from __future__ import annotations
@@ -27,7 +23,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from evosub.behaviours.streams import _GAMMA, _M1, _M2
+from evosub.accel.exact import clip, maximum, minimum, pairwise, pairwise_at, row_max, uniform_at
 
 STRAIGHT, LIGHT, FREEZE, AVOID = 0, 1, 2, 3
 """Generator kinds (``kinds`` column ``K_KIND``)."""
@@ -45,138 +41,6 @@ G_THRESHOLD, G_LR, G_LR_PENALTY, G_BETA, G_LOW, G_RESUME, G_PAUSE = range(7)
 G_BATTERY, G_FLOOR, G_PROXIMITY_SUM, G_MODE, G_HAS_PAUSE, G_WHEELS = range(6)
 """The global integers: the input block's battery and floor columns, then the avoid
 learner's (``G_MODE``: 0 on, 1 off, 2 auto; ``G_WHEELS``: the wheels' resource index)."""
-
-_UNIT = 1.0 / 9007199254740992.0
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def pairwise(a, n):  # type: ignore[no-untyped-def]
-    """numpy's sum of ``a[:n]`` (``pairwise_sum`` of its add reduction, for n <= 128)."""
-    if n < 8:
-        res = 0.0
-        for i in range(n):
-            res += a[i]
-        return 0.0 + res
-    r0, r1, r2, r3 = a[0], a[1], a[2], a[3]
-    r4, r5, r6, r7 = a[4], a[5], a[6], a[7]
-    i = 8
-    whole = n - (n % 8)
-    while i < whole:
-        r0 += a[i]
-        r1 += a[i + 1]
-        r2 += a[i + 2]
-        r3 += a[i + 3]
-        r4 += a[i + 4]
-        r5 += a[i + 5]
-        r6 += a[i + 6]
-        r7 += a[i + 7]
-        i += 8
-    res = ((r0 + r1) + (r2 + r3)) + ((r4 + r5) + (r6 + r7))
-    while i < n:
-        res += a[i]
-        i += 1
-    return 0.0 + res
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def pairwise_at(a, p, n):  # type: ignore[no-untyped-def]
-    """:func:`pairwise` of row ``p`` of a 2-D ``a`` (without making a view of it)."""
-    if n < 8:
-        res = 0.0
-        for i in range(n):
-            res += a[p, i]
-        return 0.0 + res
-    r0, r1, r2, r3 = a[p, 0], a[p, 1], a[p, 2], a[p, 3]
-    r4, r5, r6, r7 = a[p, 4], a[p, 5], a[p, 6], a[p, 7]
-    i = 8
-    whole = n - (n % 8)
-    while i < whole:
-        r0 += a[p, i]
-        r1 += a[p, i + 1]
-        r2 += a[p, i + 2]
-        r3 += a[p, i + 3]
-        r4 += a[p, i + 4]
-        r5 += a[p, i + 5]
-        r6 += a[p, i + 6]
-        r7 += a[p, i + 7]
-        i += 8
-    res = ((r0 + r1) + (r2 + r3)) + ((r4 + r5) + (r6 + r7))
-    while i < n:
-        res += a[p, i]
-        i += 1
-    return 0.0 + res
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _maximum(a, b):  # type: ignore[no-untyped-def]
-    """``np.maximum`` of two floats (NaN propagates)."""
-    if a != a:
-        return a
-    if b != b:
-        return b
-    return a if a >= b else b
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _minimum(a, b):  # type: ignore[no-untyped-def]
-    """``np.minimum`` of two floats (NaN propagates)."""
-    if a != a:
-        return a
-    if b != b:
-        return b
-    return a if a <= b else b
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _clip(a, low, high):  # type: ignore[no-untyped-def]
-    return _minimum(_maximum(a, low), high)
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _row_max(x, p, cols):  # type: ignore[no-untyped-def]
-    """``max`` of ``x[p, cols]`` with numpy's NaN rule."""
-    m = x[p, cols[0]]
-    for k in range(1, cols.shape[0]):
-        v = x[p, cols[k]]
-        if m != m:
-            return m
-        if v != v or v > m:
-            m = v
-    return m
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _mix(z):  # type: ignore[no-untyped-def]
-    """SplitMix64's finaliser (:func:`evosub.behaviours.streams._mix`)."""
-    z = z ^ (z >> np.uint64(30))
-    z = z * _M1
-    z = z ^ (z >> np.uint64(27))
-    z = z * _M2
-    return z ^ (z >> np.uint64(31))
-
-
-@njit(cache=True, error_model="numpy")
-def uniform(keys, counter):  # type: ignore[no-untyped-def]
-    """``EntryRandom.uniform(1)[:, 0]`` for these keys and (already advanced) counters."""
-    out = np.empty(keys.shape[0])
-    for i in range(keys.shape[0]):
-        out[i] = _uniform(keys[i], counter[i])
-    return out
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _uniform(key, count):  # type: ignore[no-untyped-def]
-    base = _mix(key ^ _mix(count * _GAMMA))
-    return np.float64(_mix(base + _GAMMA) >> np.uint64(11)) * _UNIT
-
-
-@njit(cache=True, error_model="numpy")
-def pairwise_rows(x):  # type: ignore[no-untyped-def]
-    """``x.sum(axis=1)`` by :func:`pairwise` (for the tests)."""
-    out = np.empty(x.shape[0])
-    for p in range(x.shape[0]):
-        out[p] = pairwise(x[p], x.shape[1])
-    return out
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -269,7 +133,7 @@ def decide(  # type: ignore[no-untyped-def]
     window = buf.shape[1]
     n_rows = 0
     for p in range(batch):
-        ir_max = _row_max(x, p, ir_cols) if ir_cols.shape[0] else 0.0
+        ir_max = row_max(x, p, ir_cols) if ir_cols.shape[0] else 0.0
         # ---- phase 1: sigmoid, latch, idle, sanitise (Module.gate, compute_activation)
         act_bits = 0
         lock_bits = 0
@@ -281,7 +145,7 @@ def decide(  # type: ignore[no-untyped-def]
                            and x[p, floor_col] > 0.5)
                 flags[n_mod + m, p] = is_held and ints[m, K_EXCLUSIVE] != 0
                 if is_held:
-                    lv = _maximum(lv, floats[m, F_LEVEL])
+                    lv = maximum(lv, floats[m, F_LEVEL])
             elif latch == 2:
                 flags[n_mod + m, p] = False
             if ints[m, K_KIND] == AVOID and ir_max <= floats[m, F_NEAR]:
@@ -289,7 +153,7 @@ def decide(  # type: ignore[no-untyped-def]
             if not np.isfinite(lv):
                 counts[m, p] += 1
                 lv = 0.0
-            lv = _minimum(_maximum(lv, 0.0), 1.0)
+            lv = minimum(maximum(lv, 0.0), 1.0)
             level[m, p] = lv
             levels_pm[p, m] = lv
             a = lv > threshold
@@ -370,15 +234,15 @@ def decide(  # type: ignore[no-untyped-def]
                     # (with finite inputs and settings the output is finite, and unused
                     # unless the module has control)
                     speed = floats[m, F_SPEED]
-                    turn = _clip(floats[m, F_GAIN] * b / (np.pi / 2), -1.0, 1.0) * floats[
+                    turn = clip(floats[m, F_GAIN] * b / (np.pi / 2), -1.0, 1.0) * floats[
                         m, F_TURN_SPEED]
-                    forward = speed * _clip(np.cos(b), 0.0, 1.0)
+                    forward = speed * clip(np.cos(b), 0.0, 1.0)
                     if np.hypot(vx, vy) < floats[m, F_MIN_LIGHT]:
                         out[m, 0] = speed
                         out[m, 1] = speed
                     else:
-                        out[m, 0] = _clip(forward - turn, -1.0, 1.0)
-                        out[m, 1] = _clip(forward + turn, -1.0, 1.0)
+                        out[m, 0] = clip(forward - turn, -1.0, 1.0)
+                        out[m, 1] = clip(forward + turn, -1.0, 1.0)
                     if not (np.isfinite(out[m, 0]) and np.isfinite(out[m, 1])):
                         counts[m, p] += 1  # Module._sanitise
                         out[m, 0] = 0.0
@@ -448,7 +312,7 @@ def decide(  # type: ignore[no-untyped-def]
             w = info_i[1, p, r]
             if w >= 0 and not defer[w] and ints[w, K_KIND] != AVOID:
                 for k in range(2):
-                    last[r, p, k] = _clip(out[w, k], res[1, r], res[2, r])
+                    last[r, p, k] = clip(out[w, k], res[1, r], res[2, r])
             elif res[0, r] == 0.0 or (w >= 0 and ints[w, K_KIND] == AVOID):
                 for k in range(2):  # the default (wheels stop); the learner's: sample()
                     last[r, p, k] = 0.0
@@ -468,7 +332,7 @@ def sample(e, rows, n_rows, streams, table, counts, policy, last, gi, res):  # t
         for j in range(4):
             s += e[i, j]
         s = 0.0 + s
-        u = _uniform(streams[0, p], streams[1, p])
+        u = uniform_at(streams[0, p], streams[1, p])
         c = 0.0
         n_above = 0
         for j in range(4):
@@ -480,16 +344,4 @@ def sample(e, rows, n_rows, streams, table, counts, policy, last, gi, res):  # t
         a = min(n_above, 3)
         counts[action, p] = a
         for k in range(2):
-            last[wheels, p, k] = _clip(table[a, k], res[1, wheels], res[2, wheels])
-
-
-@njit(cache=True, error_model="numpy")
-def light_math(bearing, vx, vy):  # type: ignore[no-untyped-def]
-    """``np.cos(bearing)`` and ``np.hypot(vx, vy)`` as :func:`decide` computes them (for
-    the test that holds them to numpy's)."""
-    cos = np.empty(bearing.shape[0])
-    hypot = np.empty(bearing.shape[0])
-    for i in range(bearing.shape[0]):
-        cos[i] = np.cos(bearing[i])
-        hypot[i] = np.hypot(vx[i], vy[i])
-    return cos, hypot
+            last[wheels, p, k] = clip(table[a, k], res[1, wheels], res[2, wheels])

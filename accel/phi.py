@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 from numba import njit
 
-from evosub.accel.kernels import _maximum, _minimum
+from evosub.accel.exact import maximum, minimum
 
 
 @njit(cache=True, error_model="numpy")
@@ -36,11 +36,11 @@ def phi_step(wheels: np.ndarray, ir: np.ndarray, empty: np.ndarray, charger: np.
     for p in range(total.shape[0]):
         left, right = wheels[p, 0], wheels[p, 1]
         v = 0.5 * (abs(left) + abs(right))
-        dv = _minimum(0.5 * abs(left - right), 1.0)
+        dv = minimum(0.5 * abs(left - right), 1.0)
         top = ir[p, 0]
         for j in range(1, ir.shape[1]):
-            top = _maximum(top, ir[p, j])
-        i = _minimum(_maximum(top, 0.0), 1.0)
+            top = maximum(top, ir[p, j])
+        i = minimum(maximum(top, 0.0), 1.0)
         total[p] = total[p] + v * (1.0 - math.sqrt(dv)) * (1.0 - i)
         dead[p] = dead[p] + 1 if (empty[p] and not charger[p]) else 0
 

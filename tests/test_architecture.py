@@ -21,7 +21,7 @@ ROOT = Path(__file__).resolve().parent.parent
 # import name prefix -> the folder it lives in
 FOLDERS = {
     "evosub.errors": "leaves", "evosub.registry": "leaves", "evosub.files": "leaves",
-    "evosub.faults": "leaves", "evosub.pipes": "leaves",
+    "evosub.faults": "leaves", "evosub.pipes": "leaves", "evosub.numba_cache": "leaves",
     "evosub.genomes": "genomes", "evosub.behaviours": "behaviours",
     "evosub.arbitration": "arbitration", "evosub.evolution": "evolution",
     "evosub.robots": "robots", "evosub.worlds": "worlds", "evosub.spec": "spec",
@@ -30,7 +30,7 @@ FOLDERS = {
 }
 SOURCES = {
     "leaves": ["evosub/errors.py", "evosub/registry.py", "evosub/files.py",
-               "evosub/faults.py", "evosub/pipes.py"],
+               "evosub/faults.py", "evosub/pipes.py", "evosub/numba_cache.py"],
     "genomes": ["genomes"], "behaviours": ["behaviours"], "arbitration": ["arbitration"],
     "evolution": ["evolution"], "robots": ["robots"], "worlds": ["worlds"],
     "spec": ["evosub/spec"], "plots": ["evosub/plots"], "run": ["evosub/run"],
@@ -59,6 +59,9 @@ MAY_IMPORT = {
                            "pettingzoo", "py_trees", "rclpy", "ray"},
     "cli": RUNTIME | {"root", "spec", "plots", "commands", "adapters", "numpy"},
 }
+# Files over ~400 lines are a sign to split (one concept per module); these two still wait.
+SPLIT_SIGN = 400
+NOT_YET_SPLIT = {"evosub/spec/reader.py", "worlds/scene.py"}
 THIRD_PARTY = {"numpy", "networkx", "pybullet", "numba", "yaml", "matplotlib", "imageio",
                "ray", "rclpy", "gymnasium", "pettingzoo", "py_trees", "tqdm"}
 
@@ -116,6 +119,14 @@ def test_no_import_hides_inside_a_function_but_the_cli_s_lazy_commands():
                 continue  # each command loads its own machinery: `evosub --help` stays light
             inner = [(line, m) for line, m, inside in _imports(path) if inside]
             assert not inner, f"{path.relative_to(ROOT)}: imports inside functions {inner}"
+
+
+def test_no_source_file_grows_past_the_split_sign():
+    files = {str(p.relative_to(ROOT)): len(p.read_text().splitlines())
+             for folder in SOURCES for p in _files(folder)}
+    assert NOT_YET_SPLIT <= files.keys()  # a file split since: drop it from the list
+    over = {f: n for f, n in files.items() if n > SPLIT_SIGN and f not in NOT_YET_SPLIT}
+    assert not over, f"over {SPLIT_SIGN} lines, split along a seam: {over}"
 
 
 def test_every_module_imports_first_in_a_fresh_interpreter():

@@ -4,7 +4,7 @@ same lines in the run's log.
 Evolution, replay, GIF writing and pretraining can each take minutes; a user needs to see that
 something moves and when it will end. :class:`ProgressDisplay` is what the commands hand to the
 machinery as a callback — the evolution loop and the evaluator never import tqdm, they call
-back with plain dicts (``evosub.run.evolve.Progress``).
+back with plain dicts (``evosub.run.loop.Progress``).
 
 - On a terminal (stderr a TTY) a tqdm bar shows the work inside a step — the episodes of a
   generation evaluated so far, the control steps of a replay, the GIF's frames — with its rate

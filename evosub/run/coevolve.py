@@ -41,12 +41,13 @@ from evosub.plots.coevolution import population_png
 from evosub.run.backends import Backend, check_backend, make_backend
 from evosub.run.checks import check_runnable
 from evosub.run.esp import make_esp
-from evosub.run.evolve import Progress, _log_to
 from evosub.run.failures import stop_if_all_failed
 from evosub.run.folder import RunError, RunFolder
 from evosub.run.genome_map import GenomeMap
+from evosub.run.loop import Progress
 from evosub.run.meetings import MeetingChunk, MeetingSetup, meeting_setup
 from evosub.run.optimisers import Optimiser, make_ga
+from evosub.run.runlog import log_to
 from evosub.run.setup import genome_maps, install
 from evosub.spec.experiment import Experiment
 from evosub.spec.reader import load
@@ -335,7 +336,7 @@ def coevolve(experiment: RolesExperiment, out: str | Path, workers: int = 1,
     folder = RunFolder(out)
     with folder.claim(force):
         folder.write_spec(dump_roles(portable(experiment)))
-        with _log_to(folder):
+        with log_to(folder):
             return CoevolutionRun(experiment, folder, workers, progress, backend, address).run()
 
 
@@ -356,7 +357,7 @@ def resume_coevolution(out: str | Path, workers: int = 1, generations: int | Non
             spec = replace(spec, evolution=replace(spec.evolution, generations=generations))
             experiment = replace(experiment, spec=spec)
             folder.write_spec(dump_roles(spec))
-        with _log_to(folder):
+        with log_to(folder):
             run = CoevolutionRun(experiment, folder, workers, progress, backend, address)
             run.restore()
             return run.run()

@@ -1,6 +1,6 @@
 """The run's optimiser behind one ask/tell interface in genome space: the GA, or ESP.
 
-:class:`~evosub.run.evolve.Run` asks an optimiser for genomes of the stage's layout, has them
+:class:`~evosub.run.loop.Run` asks an optimiser for genomes of the stage's layout, has them
 evaluated and tells the fitness back; it checkpoints ``state_dict()`` and reports
 ``champion``. The GA works on genomes directly. ESP (the ESP robots paper) does not: it evolves the
 networks of the modules whose generator is an :class:`~evosub.behaviours.gen_esp.ESPGenerator`,

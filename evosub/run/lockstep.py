@@ -9,7 +9,7 @@ each generation every run's optimiser is asked, all the genomes are evaluated as
 split over the workers as one, each world batch within ``world_batch``'s limit), the fitness is
 split back, and each run is told, validated (all runs' best in one batch,
 :func:`~evosub.run.validation.validate_many`), checkpointed and its champion written by the
-same :class:`~evosub.run.evolve.Run` methods a run alone uses.
+same :class:`~evosub.run.loop.Run` methods a run alone uses.
 
 Nothing of a run depends on the others: an episode is seeded by ``SeedSequence([run_seed,
 generation, individual, trial])`` alone and an entry's result is the same whatever its batch,
@@ -33,18 +33,10 @@ import numpy as np
 from evosub.run.backends import check_backend, make_backend
 from evosub.run.checks import check_runnable
 from evosub.run.evaluate import Evaluator, Part
-from evosub.run.evolve import (
-    Progress,
-    Run,
-    RunSummary,
-    StageWork,
-    _log_to,
-    continue_run,
-    load_run_experiment,
-    portable,
-    resumable_run,
-)
+from evosub.run.evolve import continue_run, load_run_experiment, portable, resumable_run
 from evosub.run.folder import RunError, RunFolder
+from evosub.run.loop import Progress, Run, RunSummary, StageWork
+from evosub.run.runlog import log_to
 from evosub.run.validation import validate_many
 from evosub.spec.experiment import Experiment
 from evosub.spec.reader import dump
@@ -175,12 +167,12 @@ def evolve_lockstep(jobs: list[tuple[Path, Experiment | None]], workers: int = 1
                 stack.enter_context(folder.claim(force=folder.exists()))
                 folder.write_spec(dump(portable(experiment)))
                 run = Run(experiment, folder, workers, None, backend, address)
-                stack.enter_context(_log_to(folder))
+                stack.enter_context(log_to(folder))
             else:
                 stack.enter_context(folder.lock())
                 run, started = resumable_run(folder, load_run_experiment(folder), workers,
                                              None, None, backend, address)
-                stack.enter_context(_log_to(folder))
+                stack.enter_context(log_to(folder))
                 continue_run(run, started)
             runs.append(run)
         _check_same(runs)

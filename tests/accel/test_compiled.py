@@ -19,7 +19,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from evosub.accel import CompiledController, accelerate, unsupported
-from evosub.accel.kernels import light_math, pairwise_rows, uniform
+from evosub.accel.exact import light_math, pairwise_rows, uniform
 from evosub.arbitration import Controller
 from evosub.behaviours import EntryRandom, build_module
 from evosub.commands.runs import prepare_experiment

@@ -8,30 +8,17 @@ stays the physics reference that elites are re-checked in.
 The compiled functions are cached on disk (``cache=True``: a run does not recompile).
 Numba keys each cache entry on its own file only, so an edit to ``geometry.py`` would
 leave ``kernel.py``'s cached code, which has ``geometry``'s functions compiled into it,
-stale; :func:`_drop_stale_cache` therefore discards every cache entry of this package
-older than its newest source file before anything compiled is imported.
+stale; :func:`~evosub.numba_cache.drop_stale_cache` therefore discards every cache entry of
+this package older than its newest source file before anything compiled is imported.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
+from evosub.numba_cache import drop_stale_cache
 
-def _drop_stale_cache() -> None:
-    here = Path(__file__).parent
-    cache = here / "__pycache__"
-    if not cache.is_dir():
-        return
-    newest = max(p.stat().st_mtime for p in here.glob("*.py"))
-    for entry in [*cache.glob("*.nbi"), *cache.glob("*.nbc")]:
-        try:
-            if entry.stat().st_mtime < newest:
-                entry.unlink()
-        except OSError:  # another process got there first, or a read-only install
-            pass
-
-
-_drop_stale_cache()
+drop_stale_cache(Path(__file__).parent)
 
 from evosub.worlds.kinematic.world import KinematicWorld  # noqa: E402
 
