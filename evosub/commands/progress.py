@@ -142,11 +142,25 @@ class ProgressDisplay:
         self.line(generation_line(event, self._eta(event)))
 
     def _eta(self, row: dict[str, Any]) -> float:
-        """Seconds left in the row's stage: this session's mean generation time × remaining."""
+        """Seconds left in the row's stage (:func:`stage_eta` of this session's generations);
+        the one rule for a run's line and a lockstep set's."""
         seconds = self._stage_seconds.setdefault(row["stage"], [])
         seconds.append(float(row["seconds"]))
-        left = int(row["of"]) - (int(row["generation"]) + 1)
-        return left * sum(seconds) / len(seconds)
+        return stage_eta(seconds, int(row["of"]) - (int(row["generation"]) + 1))
+
+
+RECENT = 10
+"""Generations the stage ETA averages over: the last few, as the time a generation takes drifts
+(episodes lengthen as robots survive longer), and as many as a validation period, so that the
+generations that re-check their best in pybullet are counted at their share."""
+
+
+def stage_eta(seconds: list[float], left: int) -> float:
+    """Seconds ``left`` more generations take, at the mean time of the last :data:`RECENT` of
+    ``seconds`` (this session's generations of the stage, oldest first) — without the first
+    once there are others: it compiles and warms up, and would overstate every later ETA."""
+    recent = (seconds[1:] if len(seconds) > 1 else seconds)[-RECENT:]
+    return left * sum(recent) / len(recent) if recent else float("nan")
 
 
 def generation_line(row: dict[str, Any], eta: float) -> str:

@@ -8,7 +8,14 @@ import logging
 
 import pytest
 
-from evosub.commands.progress import PLAIN_EVERY, ProgressDisplay, duration, generation_line
+from evosub.commands.progress import (
+    PLAIN_EVERY,
+    RECENT,
+    ProgressDisplay,
+    duration,
+    generation_line,
+    stage_eta,
+)
 from evosub.run.evolve import evolve
 from evosub.spec.experiment import load_experiment
 
@@ -43,13 +50,30 @@ def test_a_generation_line_counts_from_one_and_says_what_is_left():
     assert generation_line(row(3), eta=0.0).endswith("stage done")
 
 
-def test_the_stage_eta_is_the_mean_generation_time_times_what_is_left():
+def test_the_stage_eta_is_the_recent_generations_mean_times_what_is_left():
     out = io.StringIO()
     show = ProgressDisplay(stream=out)
-    show.evolution(row(0, seconds=10.0))
-    show.evolution(row(1, seconds=30.0))
+    show.evolution(row(0, of=20, seconds=10.0))
+    show.evolution(row(1, of=20, seconds=30.0))
     lines = out.getvalue().splitlines()
-    assert lines[0].endswith("stage ETA 30 s") and lines[1].endswith("stage ETA 40 s")
+    # the first generation alone is all there is; then it is left out (compile, warm-up)
+    assert lines[0].endswith("stage ETA 3 min 10 s") and lines[1].endswith("stage ETA 9 min 00 s")
+    for g in range(2, 14):  # 14 generations: the last RECENT count, and only they
+        show.evolution(row(g, of=20, seconds=2.0 if g < 4 else 1.0))
+    assert out.getvalue().splitlines()[-1].endswith(f"stage ETA {duration(6 * 1.0)}")
+    assert stage_eta([60.0, 1.0, 2.0], left=4) == 6.0
+    assert stage_eta([60.0, *[1.0] * RECENT, 9.0], left=1) == (RECENT - 1 + 9.0) / RECENT
+
+
+def test_a_lockstep_set_s_eta_leaves_out_its_slow_first_generation():
+    out = io.StringIO()
+    show = ProgressDisplay(stream=out)
+    for g, seconds in enumerate((61.0, 1.0, 1.0)):  # the set's first: compile, warm-up
+        show.evolution({"event": "lockstep", "stage": "avoid", "generation": g, "of": 40,
+                        "seeds": [0, 1], "best": [0.5, 0.4], "mean": [0.2, 0.1],
+                        "best_ever": 0.5, "reached": [], "evaluations": 100,
+                        "seconds": seconds, "runs": []})
+    assert out.getvalue().splitlines()[-1].endswith("stage ETA 37 s")  # not 37 × 21 s
 
 
 def test_a_pipe_gets_plain_lines_only_every_so_often():
