@@ -137,7 +137,10 @@ class ProgressDisplay:
             return
         self.finish()
         if event.get("event") == "lockstep":
-            self.line(lockstep_line(event, self._eta(event)))
+            eta = self._eta(event)
+            self.line(lockstep_line(event, eta))
+            for row in event.get("runs", []):  # each run's line, to its own evolve.log only
+                logger.info(generation_line(row, eta), extra=row["log"])
             return
         self.line(generation_line(event, self._eta(event)))
 

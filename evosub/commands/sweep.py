@@ -11,7 +11,9 @@ means over 3 or 10 replications). A sweep evolves the same experiment once per s
   fitness of any generation and the champion's score (its validation score when the experiment
   validates, else its training fitness), with the median and interquartile range over seeds;
 - ``DIR/fitness.png``: best, mean (and validation) fitness per generation, median over seeds
-  with the IQR shaded — what ``evosub plot DIR`` redraws.
+  with the IQR shaded — what ``evosub plot DIR`` redraws;
+- ``DIR/lockstep.log`` with ``--lockstep``: the set's progress lines and the records of the
+  evaluation the runs share (each run's own lines are in its ``seed-S/evolve.log``).
 """
 
 from __future__ import annotations
@@ -33,9 +35,12 @@ from evosub.plots.fitness import fitness_png
 from evosub.run.evolve import RunSummary, evolve, resume
 from evosub.run.folder import RunError, RunFolder
 from evosub.run.lockstep import evolve_lockstep
+from evosub.run.runlog import set_log_to
 from evosub.spec.experiment import Experiment
 
 SWEEP_FILE = "sweep.json"
+LOCKSTEP_LOG = "lockstep.log"
+"""The log of a sweep evolved in lockstep: the set's lines (each run's are in its evolve.log)."""
 SWEEP_KIND = "evosub.sweep"
 _RANGE = re.compile(r"^(\d+)(?:-(\d+))?$")
 
@@ -158,19 +163,20 @@ def _lockstep(make: Callable[[int], Experiment], seeds: list[int], out: Path,
               finished: dict[str, Any], workers: int, show: ProgressDisplay) -> None:
     """The seeds not ``finished`` evolved (or resumed) in lockstep; their results added."""
     left = [s for s in seeds if str(s) not in finished]
-    for seed in seeds:
-        if str(seed) in finished:
-            show.line(f"seed {seed}: finished before, skipped")
-    if not left:
-        return
-    jobs = []
-    for seed in left:
-        folder = RunFolder(seed_folder(out, seed))
-        jobs.append((folder.path, None if _started(folder) else make(seed)))
-    resumed = [str(s) for s, (_, e) in zip(left, jobs, strict=True) if e is None]
-    show.line(f"seeds {', '.join(map(str, left))} in lockstep into {out}"
-              + (f" (resuming seed {', '.join(resumed)})" if resumed else ""))
-    summaries = evolve_lockstep(jobs, workers=workers, progress=show.evolution)
+    with set_log_to(out / LOCKSTEP_LOG):  # the set's lines; each run's go to its evolve.log
+        for seed in seeds:
+            if str(seed) in finished:
+                show.line(f"seed {seed}: finished before, skipped")
+        if not left:
+            return
+        jobs = []
+        for seed in left:
+            folder = RunFolder(seed_folder(out, seed))
+            jobs.append((folder.path, None if _started(folder) else make(seed)))
+        resumed = [str(s) for s, (_, e) in zip(left, jobs, strict=True) if e is None]
+        show.line(f"seeds {', '.join(map(str, left))} in lockstep into {out}"
+                  + (f" (resuming seed {', '.join(resumed)})" if resumed else ""))
+        summaries = evolve_lockstep(jobs, workers=workers, progress=show.evolution)
     for seed, summary in zip(left, summaries, strict=True):
         finished[str(seed)] = _result(summary)
 

@@ -10,7 +10,6 @@ importable from here too, where the callers have always found them.
 
 from __future__ import annotations
 
-import logging
 from dataclasses import replace
 from pathlib import Path
 
@@ -21,8 +20,6 @@ from evosub.run.loop import Progress, Run, RunSummary, StageWork, Told
 from evosub.run.runlog import log_to
 from evosub.spec.experiment import Experiment, ExperimentSpec, check_experiment
 from evosub.spec.reader import dump, load
-
-logger = logging.getLogger(__name__)
 
 __all__ = ["Progress", "Run", "RunSummary", "StageWork", "Told", "continue_run", "evolve",
            "load_run_experiment", "portable", "resumable_run", "resume"]
@@ -122,4 +119,4 @@ def continue_run(run: Run, started: bool) -> None:
         run.restore()
     else:  # spec.yaml is all the run left: it starts again, and seeds make it the same run
         run.folder.remove_partial_writes()
-        logger.info("no checkpoint yet: starting the run from its first generation")
+        run.log.info("no checkpoint yet: starting the run from its first generation")

@@ -14,8 +14,11 @@ same :class:`~evosub.run.loop.Run` methods a run alone uses.
 Nothing of a run depends on the others: an episode is seeded by ``SeedSequence([run_seed,
 generation, individual, trial])`` alone and an entry's result is the same whatever its batch,
 so each run folder is the one ``evosub evolve --seed S`` writes (timing columns apart), and
-resumes alone with ``evosub resume DIR/seed-S``. A run that reaches ``evolution.target`` leaves
-the lockstep; the others go on. Stages advance together: a run that is ahead after a resume
+resumes alone with ``evosub resume DIR/seed-S``. Its ``evolve.log`` holds its own records
+(its generations' lines, its resume, its target); the set's lines and the shared evaluation's
+records go to the set's log (the sweep's ``DIR/lockstep.log``:
+:func:`~evosub.run.runlog.set_log_to`). A run that reaches ``evolution.target`` leaves the
+lockstep; the others go on. Stages advance together: a run that is ahead after a resume
 (killed between two runs' checkpoints) waits for the others at its stage.
 """
 
@@ -36,7 +39,7 @@ from evosub.run.evaluate import Evaluator, Part
 from evosub.run.evolve import continue_run, load_run_experiment, portable, resumable_run
 from evosub.run.folder import RunError, RunFolder
 from evosub.run.loop import Progress, Run, RunSummary, StageWork
-from evosub.run.runlog import log_to
+from evosub.run.runlog import log_to, tag
 from evosub.run.validation import validate_many
 from evosub.spec.experiment import Experiment
 from evosub.spec.reader import dump
@@ -135,9 +138,13 @@ class Lockstep:
 def set_row(active: list[tuple[Run, StageWork]], told: list[Any], seconds: float
             ) -> dict[str, Any]:
     """One generation of the set, for the display: each run's best and mean, the set's best
-    ever, its wall time and evaluations."""
+    ever, its wall time and evaluations; and under ``runs`` each run's own row (as a run alone
+    reports it, ``seconds`` its share) with the ``log`` extra that sends its line to its own
+    ``evolve.log`` alone (:mod:`evosub.run.runlog`)."""
     run, work = active[0]
     rows = [r.metrics[-1] for r, _ in active]
+    runs = [{**r.metrics[-1], "of": w.budget, "best_ever": t.stats.best_ever,
+             "log": tag(r.folder)} for (r, w), t in zip(active, told, strict=True)]
     return {"event": "lockstep", "stage": run.spec.stages[run.stage].name,
             "generation": max(int(row["generation"]) for row in rows), "of": work.budget,
             "seeds": [r.spec.evolution.seed for r, _ in active],
@@ -147,7 +154,8 @@ def set_row(active: list[tuple[Run, StageWork]], told: list[Any], seconds: float
             "reached": [r.spec.evolution.seed for (r, w) in active
                         if not r.wants_generation(w.budget)
                         and len(r.metrics) and "target_reached_at" in r.metrics[-1]],
-            "evaluations": sum(int(row["evaluations"]) for row in rows), "seconds": seconds}
+            "evaluations": sum(int(row["evaluations"]) for row in rows), "seconds": seconds,
+            "runs": runs}
 
 
 def evolve_lockstep(jobs: list[tuple[Path, Experiment | None]], workers: int = 1,
@@ -167,12 +175,12 @@ def evolve_lockstep(jobs: list[tuple[Path, Experiment | None]], workers: int = 1
                 stack.enter_context(folder.claim(force=folder.exists()))
                 folder.write_spec(dump(portable(experiment)))
                 run = Run(experiment, folder, workers, None, backend, address)
-                stack.enter_context(log_to(folder))
+                stack.enter_context(log_to(folder, own_only=True))
             else:
                 stack.enter_context(folder.lock())
                 run, started = resumable_run(folder, load_run_experiment(folder), workers,
                                              None, None, backend, address)
-                stack.enter_context(log_to(folder))
+                stack.enter_context(log_to(folder, own_only=True))
                 continue_run(run, started)
             runs.append(run)
         _check_same(runs)

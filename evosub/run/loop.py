@@ -37,6 +37,7 @@ from evosub.run.backends import make_backend
 from evosub.run.evaluate import Evaluator
 from evosub.run.folder import RunError, RunFolder
 from evosub.run.optimisers import Optimiser, make_optimiser
+from evosub.run.runlog import run_logger
 from evosub.run.setup import EvalSetup, genome_maps, install, stage_setup
 from evosub.run.validation import ValidatedChampion, Validator
 from evosub.spec.experiment import Experiment
@@ -70,6 +71,7 @@ class Run:
         self.experiment = experiment
         self.spec = experiment.spec
         self.folder = folder
+        self.log = run_logger(logger, folder)  # its records are its own (evosub.run.runlog)
         self.workers = workers
         self.backend = backend
         self.address = address
@@ -100,7 +102,7 @@ class Run:
             self.validated = ValidatedChampion.from_state(meta["validated"], ckpt.arrays)
         self.metrics = list(meta["metrics"])
         self.elapsed = float(meta["elapsed"])
-        logger.info("resuming from %s (stage %s, generation %d)", ckpt.path.name,
+        self.log.info("resuming from %s (stage %s, generation %d)", ckpt.path.name,
                     self.spec.stages[self.stage].name, optimiser.generation)
 
     def _checkpoint(self) -> None:
@@ -230,7 +232,7 @@ class Run:
         first = int(np.flatnonzero(np.asarray(fitness) >= target)[0])
         at = done + (first + 1) * rows
         self.metrics[-1]["target_reached_at"] = at
-        logger.info("target %g reached by genome %d of generation %d: %d evaluations", target,
+        self.log.info("target %g reached by genome %d of generation %d: %d evaluations", target,
                     first, self.metrics[-1]["generation"], at)
 
     def stage_work(self) -> StageWork | None:
@@ -318,7 +320,7 @@ class Run:
         """Record what the validation of this generation's best found."""
         self.validated = validated
         for error in errors:
-            logger.error("generation %d: a validation episode failed:\n%s",
+            self.log.error("generation %d: a validation episode failed:\n%s",
                          self.metrics[-1]["generation"], error)
         self.metrics[-1].update(checked)
 

@@ -8,6 +8,7 @@ from __future__ import annotations
 import csv
 import json
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -78,6 +79,23 @@ def test_each_lockstep_folder_is_its_seed_evolved_alone(alone, tmp_path, capsys)
         assert_same_run(out / f"seed-{seed}", alone / f"seed-{seed}")
     assert metrics(out / "seed-0") != metrics(out / "seed-1")  # the runs differ: seeds do
     assert _summary(out) == _summary(alone)
+    # each run's evolve.log holds its own generations' lines, with the numbers it logs alone;
+    # the set's lines are in the sweep's lockstep.log
+    for seed in SEEDS:
+        log = (out / f"seed-{seed}" / "evolve.log").read_text()
+        assert "3 runs" not in log
+        assert _generations(log) == _generations((alone / f"seed-{seed}" / "evolve.log")
+                                                 .read_text())
+        assert len(_generations(log)) == 4
+    log = (out / "lockstep.log").read_text()
+    assert "seeds 0, 1, 2 in lockstep into" in log and "[b] generation 2/2  3 runs" in log
+    assert not _generations(log)
+
+
+def _generations(log: str) -> list[tuple[str, ...]]:
+    """``(stage, generation, best, mean, best ever)`` of each run generation line of a log."""
+    return re.findall(r"\[(\w+)\] generation (\d+/\d+)  best (\S+)  mean (\S+)  "
+                      r"best ever (\S+)", log)
 
 
 def _summary(sweep: Path) -> list[dict]:
@@ -141,6 +159,12 @@ def test_a_killed_lockstep_set_resumes_alone_and_together(alone, tmp_path):
     # the finished seed 1 is only closed again; on two workers, which change no number
     again = _cli(*command, "--workers", "2")
     assert again.returncode == 0, again.stderr
+    # each folder's log has its own resumes only (seed 1's: alone, then with the set)
+    resumes = {s: re.findall(r"resuming from (ckpt-\d+)\.json",
+                             (out / f"seed-{s}" / "evolve.log").read_text()) for s in SEEDS}
+    assert resumes == {0: ["ckpt-000002"], 1: ["ckpt-000002", "ckpt-000004"],
+                       2: ["ckpt-000001"]}
+    assert "resuming from" not in (out / "lockstep.log").read_text()
     for seed in SEEDS:
         assert_same_run(out / f"seed-{seed}", alone / f"seed-{seed}")
     assert (out / "seed-2" / "finished.json").is_file()
