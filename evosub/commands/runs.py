@@ -104,7 +104,7 @@ def _evolve_sweep(args: argparse.Namespace) -> int:
     show = display(args)
     try:
         rows = sweep(make, seeds, out, workers=args.workers, display=show,
-                     lockstep=args.lockstep)
+                     lockstep=args.lockstep, backend=args.backend, address=args.address)
     except KeyboardInterrupt:
         print(f"interrupted; continue the sweep with the same command (finished seeds are "
               f"skipped, the one in progress resumed): {out}", file=sys.stderr)

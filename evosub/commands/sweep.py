@@ -32,6 +32,7 @@ from evosub.commands.progress import ProgressDisplay
 from evosub.errors import SpecError
 from evosub.files import write_text
 from evosub.plots.fitness import fitness_png
+from evosub.run.backends import check_backend
 from evosub.run.evolve import RunSummary, evolve, resume
 from evosub.run.folder import RunError, RunFolder
 from evosub.run.lockstep import evolve_lockstep
@@ -105,17 +106,21 @@ def sweep(
     workers: int = 1,
     display: ProgressDisplay | None = None,
     lockstep: bool = False,
+    backend: str = "process",
+    address: str | None = None,
 ) -> list[dict[str, Any]]:
     """Evolve one run per seed into ``out/seed-S`` (``make(S)`` gives seed S's experiment),
     skipping finished seeds and resuming started ones; write the summary; return its rows.
 
     ``display`` shows each seed's progress, its lines prefixed by the seed. With ``lockstep``
     the seeds left are evolved together (:mod:`evosub.run.lockstep`): the same run folders,
-    one evaluation per generation for all of them."""
+    one evaluation per generation for all of them. Every run evaluates on ``workers`` workers
+    of ``backend`` (``address``: the Ray cluster), as ``evosub evolve --seed S`` would."""
     show = ProgressDisplay(quiet=True) if display is None else display
     progress = show.evolution
     out = Path(out)
     first = make(seeds[0])
+    check_backend(backend, address)  # before anything is written
     state = read_sweep(out) if is_sweep(out) else None
     if state is not None and state["experiment"] != first.spec.name:
         raise RunError(out, f"holds a sweep of {state['experiment']!r}, not "
@@ -127,7 +132,7 @@ def sweep(
     out.mkdir(parents=True, exist_ok=True)
     _write_state(out, first.spec.name, asked, finished)
     if lockstep:
-        _lockstep(make, seeds, out, finished, workers, show)
+        _lockstep(make, seeds, out, finished, workers, show, backend, address)
         _write_state(out, first.spec.name, asked, finished)
     for k, seed in enumerate([] if lockstep else seeds):
         show.prefix = ""
@@ -140,12 +145,14 @@ def sweep(
         if _started(folder):
             announce(f"{where}: resuming {folder.path}")
             show.prefix = f"seed {seed}: "
-            summary = resume(folder.path, workers=workers, progress=progress)
+            summary = resume(folder.path, workers=workers, progress=progress, backend=backend,
+                             address=address)
         else:
             announce(f"{where}: evolving into {folder.path}")
             show.prefix = f"seed {seed}: "
             summary = evolve(make(seed), folder.path, workers=workers, progress=progress,
-                             force=folder.exists())  # a folder with no checkpoint holds nothing
+                             force=folder.exists(),  # a folder with no checkpoint holds nothing
+                             backend=backend, address=address)
         show.prefix = ""
         finished[str(seed)] = _result(summary)
         _write_state(out, first.spec.name, asked, finished)
@@ -160,7 +167,8 @@ def _started(folder: RunFolder) -> bool:
 
 
 def _lockstep(make: Callable[[int], Experiment], seeds: list[int], out: Path,
-              finished: dict[str, Any], workers: int, show: ProgressDisplay) -> None:
+              finished: dict[str, Any], workers: int, show: ProgressDisplay, backend: str,
+              address: str | None) -> None:
     """The seeds not ``finished`` evolved (or resumed) in lockstep; their results added."""
     left = [s for s in seeds if str(s) not in finished]
     with set_log_to(out / LOCKSTEP_LOG):  # the set's lines; each run's go to its evolve.log
@@ -176,7 +184,8 @@ def _lockstep(make: Callable[[int], Experiment], seeds: list[int], out: Path,
         resumed = [str(s) for s, (_, e) in zip(left, jobs, strict=True) if e is None]
         show.line(f"seeds {', '.join(map(str, left))} in lockstep into {out}"
                   + (f" (resuming seed {', '.join(resumed)})" if resumed else ""))
-        summaries = evolve_lockstep(jobs, workers=workers, progress=show.evolution)
+        summaries = evolve_lockstep(jobs, workers=workers, progress=show.evolution,
+                                    backend=backend, address=address)
     for seed, summary in zip(left, summaries, strict=True):
         finished[str(seed)] = _result(summary)
 

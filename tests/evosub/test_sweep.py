@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import csv
 import json
+import subprocess
+import sys
 
 import pytest
 from run_folder import metrics
@@ -11,6 +13,8 @@ from run_folder import metrics
 from evosub.cli import main
 from evosub.commands.sweep import parse_seeds
 from evosub.errors import SpecError
+from evosub.run import lockstep, loop
+from evosub.run.backends import InProcessBackend
 
 TINY = ["--generations", "1", "--population", "4", "--set", "episode.steps=20",
         "--set", "evolution.trials=1", "--set", "evolution.validation.episodes=1"]
@@ -84,3 +88,39 @@ def test_a_sweep_will_not_write_into_another_experiment_s_sweep(tmp_path, capsys
     assert main(["evolve", "recharge", "--seeds", "0", "--out", str(out), *TINY]) == 2
     assert "is not a sweep folder" in capsys.readouterr().err
     assert sorted(p.name for p in out.iterdir()) == ["notes.txt"]
+
+
+@pytest.mark.parametrize(("extra", "message"), [
+    (["--address", "auto"], "--address: only --backend ray joins a cluster"),
+    (["--backend", "rya"], "--backend: unknown backend 'rya' (did you mean 'ray'?"),
+    (["--backend", "rya", "--lockstep"], "--backend: unknown backend 'rya'"),
+])
+def test_a_sweep_checks_its_backend_before_writing_anything(tmp_path, extra, message):
+    out = tmp_path / "sweep"
+    result = subprocess.run([sys.executable, "-m", "evosub.cli", "evolve", "recharge",
+                             "--seeds", "0-1", "--out", str(out), *TINY, *extra, "-q"],
+                            capture_output=True, text=True, timeout=600)
+    assert result.returncode == 2, result.stderr
+    assert result.stderr.startswith(message), result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1
+    assert not out.exists()
+
+
+def test_every_run_of_a_sweep_evaluates_where_the_command_line_says(tmp_path, monkeypatch):
+    """``--backend``/``--address`` reach each run's evaluator, one after the other and in
+    lockstep (recorded here, evaluated in process: no cluster to join)."""
+    used: list[tuple[int, str, str | None]] = []
+
+    def backend(workers: int, kind: str = "process", address: str | None = None):
+        used.append((workers, kind, address))
+        return InProcessBackend()
+
+    monkeypatch.setattr(loop, "make_backend", backend)
+    monkeypatch.setattr(lockstep, "make_backend", backend)
+    ray = ["--backend", "ray", "--address", "auto", "--workers", "3", "-q"]
+    assert main(["evolve", "recharge", "--seeds", "0-1", "--out", str(tmp_path / "a"),
+                 *TINY, *ray]) == 0
+    assert used == [(3, "ray", "auto")] * 2
+    assert main(["evolve", "recharge", "--seeds", "0-1", "--out", str(tmp_path / "b"),
+                 *TINY, *ray, "--lockstep"]) == 0
+    assert used == [(3, "ray", "auto")] * 3
