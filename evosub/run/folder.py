@@ -338,9 +338,9 @@ class RunFolder:
             except ValueError as exc:
                 problems.append((index, exc))
                 continue
-            for bad, exc in problems:
+            for bad, problem in problems:
                 logger.warning("checkpoint ckpt-%06d is unusable: %s; resuming from ckpt-%06d",
-                               bad, exc, index)
+                               bad, problem, index)
             return ckpt
         raise RunError(self.checkpoints, "no usable checkpoint: " + "; ".join(
             f"ckpt-{index:06d}: {exc}" for index, exc in problems))
