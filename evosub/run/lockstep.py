@@ -126,7 +126,10 @@ class Lockstep:
         progress = self.progress
         run, work = active[0]
         stage, budget = run.spec.stages[run.stage].name, work.budget
-        generation = min(g for _, g in asked)
+        # the stage's generation, as a run alone shows it (``asked`` holds the run-wide one
+        # that seeds the episodes: stage 2's first would read 21/20)
+        generation = min(r.optimiser.generation for r, _ in active
+                         if r.optimiser is not None)
 
         def tick(done: float, total: int) -> None:
             progress({"event": "evaluations", "stage": stage, "generation": generation,

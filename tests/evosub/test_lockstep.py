@@ -92,6 +92,28 @@ def test_each_lockstep_folder_is_its_seed_evolved_alone(alone, tmp_path, capsys)
     assert not _generations(log)
 
 
+def test_the_set_counts_generations_within_each_stage(tmp_path):
+    """The progress events of a two-stage set: stage b's generations count from 0, as a run
+    alone counts them (they once carried the run-wide count: 'generation 3/2')."""
+    from evosub.commands.prepare import prepare_experiment
+    from evosub.run.lockstep import evolve_lockstep
+
+    sets = TINY[4:]  # the --set pairs
+    overrides = [sets[k + 1] for k in range(0, len(sets), 2)]
+    events: list[dict] = []
+    jobs = []
+    for seed in (0, 1):
+        experiment = prepare_experiment("recharge", overrides, seed=seed, generations=2,
+                                        population=4)
+        jobs.append((tmp_path / f"seed-{seed}", experiment))
+    evolve_lockstep(jobs, progress=events.append)
+    ticks = {(e["stage"], e["generation"], e["of"]) for e in events
+             if e["event"] == "evaluations"}
+    assert ticks == {("a", 0, 2), ("a", 1, 2), ("b", 0, 2), ("b", 1, 2)}, ticks
+    rows = [(e["stage"], e["generation"]) for e in events if e["event"] == "lockstep"]
+    assert rows == [("a", 0), ("a", 1), ("b", 0), ("b", 1)], rows
+
+
 def _generations(log: str) -> list[tuple[str, ...]]:
     """``(stage, generation, best, mean, best ever)`` of each run generation line of a log."""
     return re.findall(r"\[(\w+)\] generation (\d+/\d+)  best (\S+)  mean (\S+)  "
