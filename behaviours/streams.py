@@ -40,7 +40,9 @@ def draw_keys(mask: np.ndarray, rng: RngLike) -> np.ndarray:
     """Draw one uint64 key per reset entry ``mask`` from ``rng``.
 
     This loops over the reset entries when given one generator each; reset is not a
-    control step, and it is what makes each entry depend on its own generator only.
+    control step, and it is what makes each entry depend on its own generator only. A
+    sequence that offers ``next_uint64(rows)`` (each listed entry's next raw 64-bit output,
+    what ``integers(0, 2**64, dtype=uint64)`` draws) is asked for all the keys at once.
 
     Raises:
         ValueError: when a sequence of generators does not have one per batch entry.
@@ -52,6 +54,9 @@ def draw_keys(mask: np.ndarray, rng: RngLike) -> np.ndarray:
         return rng.integers(0, 2**64, size=idx.size, dtype=np.uint64, endpoint=False)
     if len(rng) != mask.shape[0]:
         raise ValueError(f"got {len(rng)} generators for a batch of {mask.shape[0]}")
+    batched = getattr(rng, "next_uint64", None)  # a batch of generators that draws at once
+    if batched is not None:  # (evosub.worlds.seed_batch.GeneratorBatch: the same numbers)
+        return np.asarray(batched(idx), dtype=np.uint64)
     return np.array([rng[int(i)].integers(0, 2**64, dtype=np.uint64) for i in idx], dtype=np.uint64)
 
 

@@ -35,6 +35,7 @@ import numpy as np
 
 from evosub.errors import SpecValueError, bad_value
 from evosub.worlds.protocol import Seed, World
+from evosub.worlds.seed_batch import SeedBatch
 from evosub.worlds.seeds import as_sequences, children
 
 StepHook = Callable[[int, dict[str, np.ndarray], dict[str, np.ndarray]], None]
@@ -219,6 +220,25 @@ def episode_streams(seeds: Sequence[Seed], schedules: bool = True) -> tuple[list
             [np.random.default_rng(t[2]) for t in triples] if schedules else [])
 
 
+def _play_streams(
+    seeds: Sequence[Seed], plan: TrialPlan
+) -> tuple[Sequence, Sequence, Sequence, Callable[[int], Sequence]]:
+    """:func:`episode_streams` for :func:`play`, and each later trial's world seeds
+    (``trial_seeds(k)``: the world seeds' ``k``-th children).
+
+    As a :class:`~evosub.worlds.seed_batch.SeedBatch` when the seeds allow it (the same seeds
+    and generators, their pools and states made for the whole batch at once), otherwise one
+    by one."""
+    held = SeedBatch.of(seeds)
+    if held is None:
+        world_seeds, rngs, schedule_rngs = episode_streams(seeds, schedules=plan.draws_sides)
+        later = [children(s, plan.trials - 1) if plan.trials > 1 else [] for s in world_seeds]
+        return world_seeds, rngs, schedule_rngs, lambda k: [s[k] for s in later]
+    worlds = held.child(0)
+    schedules = held.child(2).generators() if plan.draws_sides else []
+    return worlds, held.child(1).generators(), schedules, worlds.child
+
+
 def robot_view(obs: dict[str, np.ndarray], robot: int = 0) -> dict[str, np.ndarray]:
     """One robot's channels, ``(P, width)``, from the world's ``(P, robots, width)``."""
     return {k: v[:, robot] for k, v in obs.items()}
@@ -246,8 +266,7 @@ def play(
     observation.
     """
     batch = len(seeds)
-    world_seeds, rngs, schedule_rngs = episode_streams(seeds, schedules=plan.draws_sides)
-    trial_seeds = [children(s, plan.trials - 1) if plan.trials > 1 else [] for s in world_seeds]
+    world_seeds, rngs, schedule_rngs, trial_seeds = _play_streams(seeds, plan)
     index = np.zeros(batch, dtype=np.int64) if epochs is None else np.asarray(epochs)
     first = plan.first_sides(index, schedule_rngs)
     obs = world.reset(world_seeds)
@@ -255,7 +274,7 @@ def play(
     t = 0
     for trial, length in enumerate(plan.trial_steps):
         if trial > 0:
-            obs = world.reset([s[trial - 1] for s in trial_seeds])
+            obs = world.reset(trial_seeds(trial - 1))
             controller.reset(np.ones(batch, dtype=bool), scope="episode")
         side = plan.side(first, trial)
         if plan.reward is not None or plan.poison is not None:

@@ -38,6 +38,10 @@ def _int_words(n: int, out: list[int]) -> bool:
 def entropy_words(entropy: object) -> np.ndarray | None:
     """numpy's ``uint32`` words of a ``SeedSequence``'s entropy (an int or a sequence of ints),
     or ``None`` for anything else (left to numpy)."""
+    if type(entropy) is list or type(entropy) is tuple:  # an episode's: a few small ints
+        if all(type(v) is int for v in entropy) and (
+                not entropy or (min(entropy) >= 0 and max(entropy) <= _MASK32)):
+            return np.array(entropy, dtype=np.uint32)  # one word each, as numpy's rule
     words: list[int] = []
     if isinstance(entropy, int | np.integer):
         ok = _int_words(int(entropy), words)

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import logging
 import traceback
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -27,7 +27,7 @@ import numpy as np
 
 from evosub.registry import Registry
 from evosub.run.failures import stop_if_all_failed
-from evosub.run.setup import EvalSetup, episode_seed, install
+from evosub.run.setup import EvalSetup, episode_seeds, install
 from evosub.worlds.behaviour import Behaviour, BehaviourMeter
 from evosub.worlds.engines import make_world, world_batch
 from evosub.worlds.episode import Policy, SignalActuators, play
@@ -135,7 +135,7 @@ class ChunkEvaluator:
         return SignalActuators(self._fast, self.setup.signals)
 
     def fitness_for_seeds(
-        self, genes: np.ndarray, seeds: list, epochs: list[int] | None = None,
+        self, genes: np.ndarray, seeds: Sequence[Any], epochs: list[int] | None = None,
         tick: Tick | None = None, world: int = 0,
     ) -> tuple[np.ndarray, list[str]]:
         """Fitness of episode ``k`` = genome row ``k`` with seed ``seeds[k]`` (epoch index
@@ -154,7 +154,7 @@ class ChunkEvaluator:
             pad = list(range(start, stop)) + [stop - 1] * (size - (stop - start))
             after_step = None if tick is None else self._stepper(tick, start, stop - start)
             try:
-                fit = self._episodes(genes[pad], [seeds[k] for k in pad], [epochs[k] for k in pad],
+                fit = self._episodes(genes[pad], _take(seeds, pad), [epochs[k] for k in pad],
                                      after_step=after_step, world=world)
                 out[start:stop] = fit[: stop - start]
             except Exception:  # noqa: BLE001 - a failed evaluation is the worst, and logged
@@ -176,7 +176,7 @@ class ChunkEvaluator:
         return step
 
     def _episodes(
-        self, genes: np.ndarray, seeds: list, epochs: list[int],
+        self, genes: np.ndarray, seeds: Sequence[Any], epochs: list[int],
         meter: BehaviourMeter | None = None, after_step: Callable[[], None] | None = None,
         world: int = 0,
     ) -> np.ndarray:
@@ -219,11 +219,7 @@ class ChunkEvaluator:
         n = len(chunk.individuals)
         run_seeds = [seed] * n if chunk.run_seeds is None else chunk.run_seeds
         generations = [chunk.generation] * n if chunk.generations is None else chunk.generations
-        seeds = [
-            episode_seed(int(s), int(g), int(i), r)
-            for i, s, g in zip(chunk.individuals, run_seeds, generations, strict=True)
-            for r in range(rows)
-        ]
+        seeds = episode_seeds(run_seeds, generations, chunk.individuals, rows)
         epoch_of = [r % epochs for _ in chunk.individuals for r in range(rows)]
         worlds = (self.setup.generation_worlds(chunk.generation) if chunk.worlds is None
                   else chunk.worlds)
@@ -235,6 +231,12 @@ class ChunkEvaluator:
             parts.append(fit.reshape(n, rows))
             errors += more
         return ChunkResult(np.concatenate(parts, axis=1), tuple(errors))
+
+
+def _take(seeds: Sequence[Any], rows: list[int]) -> Sequence[Any]:
+    """``[seeds[k] for k in rows]``; a seed batch stays one (no object made per seed)."""
+    take = getattr(seeds, "take", None)
+    return take(rows) if take is not None else [seeds[k] for k in rows]
 
 
 def evaluator_for(setup: Any) -> Any:

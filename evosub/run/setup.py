@@ -9,6 +9,7 @@ controller's body comes from :func:`evosub.spec.experiment.body`.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -22,6 +23,7 @@ from evosub.spec.evolution import TaskSpec
 from evosub.spec.experiment import Experiment, ExperimentSpec, body
 from evosub.worlds.engines import WorldSpec
 from evosub.worlds.episode import TrialPlan, single_trial
+from evosub.worlds.seed_batch import SeedBatch
 
 WORLD_TAG = 2**32 - 3
 """Second entry of the seed of ``random``'s per-generation world draw (apart from episode
@@ -198,3 +200,24 @@ def episode_seed(run_seed: int, generation: int, individual: int, trial: int) ->
     """The seed of one episode (docs/architecture.md, "Concepts"): independent of backend, workers
     and batches."""
     return np.random.SeedSequence([run_seed, generation, individual, trial])
+
+
+def episode_seeds(run_seeds: Sequence[int], generations: Sequence[int],
+                  individuals: Sequence[int], rows: int) -> Sequence[Any]:
+    """``episode_seed(run_seeds[k], generations[k], individuals[k], r)`` for every individual
+    ``k`` and row ``r < rows``, individual-major: the same seeds as a
+    :class:`~evosub.worlds.seed_batch.SeedBatch` (no object per episode until one is asked
+    for) when every number is one ``uint32`` word, else as a list."""
+    n = len(individuals)
+    ids = [[int(x) for x in v] for v in (run_seeds, generations, individuals)]
+    if n and rows > 0 and all(0 <= min(v) and max(v) <= 0xFFFFFFFF for v in ids):
+        table = np.array(ids, dtype=np.int64).T  # (n, 3)
+        words = np.empty((n, rows, 4), dtype=np.int64)
+        words[..., :3] = table[:, None, :]
+        words[..., 3] = np.arange(rows)
+        batch = SeedBatch.from_ints(words.reshape(n * rows, 4))
+        if batch is not None:
+            return batch
+    return [episode_seed(int(s), int(g), int(i), r)
+            for s, g, i in zip(run_seeds, generations, individuals, strict=True)
+            for r in range(rows)]

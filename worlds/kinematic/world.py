@@ -80,7 +80,9 @@ class KinematicWorld(SceneWorld):
         self._any_held = bool(self._held.any())
         restarted = np.flatnonzero(todo).tolist()
         # default_rng(seed)'s PCG64 state: all at once from the seeds' pools, or one by one
-        states = seed_states([seeds[i] for i in restarted])
+        batched = getattr(seeds, "pcg64_states", None)  # a SeedBatch: made for all at once
+        states = (batched()[restarted] if batched is not None
+                  else seed_states([seeds[i] for i in restarted]))
         if states is not None:
             self._rng[restarted] = states
         else:
