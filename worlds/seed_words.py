@@ -41,7 +41,7 @@ def _hashmix(value: np.ndarray, before: np.uint64, after: np.uint64) -> np.ndarr
 
 
 def _mix(x: np.ndarray, y: np.ndarray) -> np.ndarray:
-    r = (_MIX_L * x - _MIX_R * y) & _M32
+    r = np.bitwise_and(np.subtract(x * _MIX_L, y * _MIX_R), _M32)
     return r ^ (r >> _S16)
 
 

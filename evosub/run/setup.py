@@ -202,8 +202,8 @@ def episode_seed(run_seed: int, generation: int, individual: int, trial: int) ->
     return np.random.SeedSequence([run_seed, generation, individual, trial])
 
 
-def episode_seeds(run_seeds: Sequence[int], generations: Sequence[int],
-                  individuals: Sequence[int], rows: int) -> Sequence[Any]:
+def episode_seeds(run_seeds: Sequence[int] | np.ndarray, generations: Sequence[int] | np.ndarray,
+                  individuals: Sequence[int] | np.ndarray, rows: int) -> Sequence[Any]:
     """``episode_seed(run_seeds[k], generations[k], individuals[k], r)`` for every individual
     ``k`` and row ``r < rows``, individual-major: the same seeds as a
     :class:`~evosub.worlds.seed_batch.SeedBatch` (no object per episode until one is asked
