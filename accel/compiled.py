@@ -32,11 +32,6 @@ from evosub.arbitration import Controller, StepInfo
 from evosub.arbitration.stack import split_weights
 
 
-def _fits(array: np.ndarray, width: int) -> bool:
-    """A channel the kernels take as it is: float64 ``(P, width)``."""
-    return array.dtype == np.float64 and array.ndim == 2 and array.shape[1] == width
-
-
 def accelerate(controller: Any) -> Any:
     """``controller`` with the compiled step when :func:`~evosub.accel.plan.unsupported`
     finds nothing against it; otherwise ``controller`` itself (the numpy step)."""
@@ -75,6 +70,12 @@ class CompiledController:
         self._bound_batch = -1
         self._last_dict: dict[str, np.ndarray] = {}
         self._blocks: dict[str, np.ndarray] = {}
+        # what the step reads each time, fixed by the plan: (name, a signal?) per channel
+        self._sources = [(c, c in self._signal_names) for c in self.plan.channels]
+        self._shapes: list[tuple[int, int]] = []  # (P, width) of each channel, for the batch
+        self._dtypes = [np.dtype(np.float64)] * len(self.plan.channels)
+        self._param_ids: list[int] = []
+        self._info: StepInfo | None = None  # the info this wrapper's last step left
 
     def __getattr__(self, name: str) -> Any:
         return getattr(self.controller, name)
@@ -85,7 +86,9 @@ class CompiledController:
         return self.controller.info
 
     def reset(self, mask: np.ndarray | int, rng: Any = None, scope: Any = "episode") -> None:
-        """The controller's :meth:`~evosub.arbitration.Controller.reset`."""
+        """The controller's :meth:`~evosub.arbitration.Controller.reset` (the next step checks
+        the bound state again: a reset may have allocated new arrays)."""
+        self._info = None
         self.controller.reset(mask, rng, scope)
 
     # ------------------------------------------------------------------ tables and state
@@ -95,7 +98,7 @@ class CompiledController:
         params = [m.network.params for m in self._mods]
         links = self.controller.links
         if (p == self._batch and links is self._links
-                and all(map(operator.is_, params, self._params))):
+                and list(map(id, params)) == self._param_ids):  # self._params keeps them alive
             return
         n_mod, n_max = self.plan.cols.shape
         self._w, self._w_self, self._bias = split_weights(self._mods, params, p, n_max)
@@ -103,6 +106,7 @@ class CompiledController:
         lk = lk & ~np.eye(n_mod, dtype=bool)  # nonzero inhibits; never itself
         self._lk = (lk.astype(np.int64) << np.arange(n_mod, dtype=np.int64)).sum(axis=2)
         self._batch, self._params, self._links = p, params, links
+        self._param_ids = list(map(id, params))
         self._args = np.empty((n_mod, p))
         self._light = np.zeros((2, p))
         self._logits = np.empty((p, 4))
@@ -157,10 +161,21 @@ class CompiledController:
         self._bound_batch = p
 
     def _is_bound(self, p: int) -> bool:
-        """Every state array is still the row of a block it was bound to."""
-        return (p == self._bound_batch and self.controller._last is self._last_dict
-                and all(map(operator.is_, map(getattr, self._owners, self._names),
-                            self._bound)))
+        """Every state array is still the row of a block it was bound to.
+
+        Checked attribute by attribute after anything but this wrapper's own step: a reset (it
+        may allocate), a numpy step (it replaces arrays; it also replaces ``info``), a first
+        step. Between two of its own steps — ``info`` still the one it left, the batch, the
+        last commands and the first module's level row unchanged — nothing has run that
+        replaces them, and the check is skipped.
+        """
+        ctl = self.controller
+        if p != self._bound_batch or ctl._last is not self._last_dict:
+            return False
+        if ctl.info is self._info and self._info is not None and (
+                self._mods[0].level is self._bound[0]):
+            return True
+        return all(map(operator.is_, map(getattr, self._owners, self._names), self._bound))
 
     # ------------------------------------------------------------------ stepping
     def step(self, obs: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
@@ -172,9 +187,11 @@ class CompiledController:
         if p == 0 or not obs.keys() >= self._sensors:
             return ctl.step(obs)  # its error
         sig = ctl._signals
-        chans = [sig[c] if c in self._signal_names else obs[c] for c in plan.channels]
-        if not all(map(_fits, chans, plan.widths)) or any(a.shape[0] != p for a in chans):
-            return ctl.step(obs)  # not what the kernels are built for
+        chans = [sig[c] if signal else obs[c] for c, signal in self._sources]
+        if len(self._shapes) != len(chans) or self._shapes[0][0] != p:
+            self._shapes = [(p, w) for w in plan.widths]
+        if [a.shape for a in chans] != self._shapes or [a.dtype for a in chans] != self._dtypes:
+            return ctl.step(obs)  # not what the kernels take as they are: float64 (P, width)
         self._tables(p)
         if not self._is_bound(p):
             self._bind(p)
@@ -213,7 +230,8 @@ class CompiledController:
         ctl._signals = signals
         active = info_b[0]
         ctl._prev_active = active
-        ctl.info = StepInfo(levels_pm, active, info_b[1], info_i[0], info_i[1], signals)
+        ctl.info = self._info = StepInfo(levels_pm, active, info_b[1], info_i[0], info_i[1],
+                                         signals)
         return {r: c.copy() for r, c in self._last_dict.items()}
 
     def _none(self, p: int) -> tuple[np.ndarray, ...]:

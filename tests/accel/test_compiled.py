@@ -188,6 +188,36 @@ def test_the_numpy_step_may_take_over_at_any_step_and_hand_back() -> None:
             assert_same_state(reference, ctl)
 
 
+def test_resets_behind_the_wrapper_s_back_and_other_readings_are_seen() -> None:
+    """The wrapper skips its attribute-by-attribute check only between two of its own steps:
+    a reset of the controller itself (to another size and back, so the batch looks the same),
+    or readings the kernels do not take (float32, other rows), must still give the numpy
+    step's numbers."""
+    reference, ctl, genes = _recharge()
+    params = stage_setup(prepare_experiment("recharge", []), 0).gmap.decode(genes[:1])
+    fast = CompiledController(ctl)
+    rng = np.random.default_rng(8)
+    for c in (reference, ctl):  # one genome for the batch: valid for any batch size
+        c.set_parameters(params.activation, params.links[0])
+        c.reset(12, [np.random.default_rng(i) for i in range(12)], scope="epoch")
+    for t in range(24):
+        if t in (6, 15):  # behind the wrapper: new arrays for every state, same batch size
+            for c in (reference, ctl):
+                c.reset(3, [np.random.default_rng(i) for i in range(3)], scope="epoch")
+                c.reset(12, [np.random.default_rng(i + t) for i in range(12)], scope="epoch")
+        obs = _readings(rng, 12)
+        if t == 10:  # not what the kernels take: the numpy step, with its own numbers
+            obs = {**obs, "ir": obs["ir"].astype(np.float32)}
+        expected = reference.step(obs)
+        got = fast.step(obs)
+        np.testing.assert_array_equal(got["wheels"], expected["wheels"], err_msg=str(t))
+        assert_same_state(reference, ctl)
+    with pytest.raises(Exception):  # noqa: B017 - whatever the numpy step raises
+        reference.step({k: v[:5] for k, v in _readings(rng, 12).items()})
+    with pytest.raises(Exception):  # noqa: B017 - and the wrapper hands it on
+        fast.step({k: v[:5] for k, v in _readings(rng, 12).items()})
+
+
 def test_pairwise_is_numpy_s_sum_of_a_row() -> None:
     rng = np.random.default_rng(0)
     for n in range(0, 41):
