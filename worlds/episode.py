@@ -239,6 +239,31 @@ def _play_streams(
     return worlds, held.child(1).generators(), schedules, worlds.child
 
 
+class _StepEvents(dict):
+    """Robot 0's events of the step just taken: those the task :attr:`reads`, and any other it
+    asks for after all, fetched from the world then (it is still at that step)."""
+
+    def __init__(self, world: World, events: Mapping[str, np.ndarray]) -> None:
+        super().__init__(events)
+        self._world = world
+
+    def __missing__(self, key: str) -> np.ndarray:
+        for k, v in self._world.events().items():
+            self.setdefault(k, v[:, 0])
+        if not dict.__contains__(self, key):
+            raise KeyError(key)
+        return dict.__getitem__(self, key)
+
+
+def _step_events(world: World, reads: frozenset[str] | None) -> dict[str, np.ndarray]:
+    """Robot 0's events for the task: all of them, or those it reads where the world can make
+    just those (``events_of``)."""
+    pick = None if reads is None else getattr(world, "events_of", None)
+    if pick is None:
+        return {k: v[:, 0] for k, v in world.events().items()}
+    return _StepEvents(world, {k: v[:, 0] for k, v in pick(reads).items()})
+
+
 def robot_view(obs: dict[str, np.ndarray], robot: int = 0) -> dict[str, np.ndarray]:
     """One robot's channels, ``(P, width)``, from the world's ``(P, robots, width)``."""
     return {k: v[:, robot] for k, v in obs.items()}
@@ -281,6 +306,7 @@ def play(
             plan.apply_zones(world, side, trial)
             obs = world.observations()  # the floor as the switched zones make it
         poses = task is not None and getattr(task, "needs_poses", False)
+        reads = None if task is None else getattr(task, "reads", None)
         if task is not None:
             task.start_trial(trial, side)
             if poses:
@@ -297,7 +323,7 @@ def play(
             if after_step is not None:
                 after_step()
             if task is not None:
-                events = {k: v[:, 0] for k, v in world.events().items()}
+                events = _step_events(world, reads)
                 objects = world.object_positions() if task.needs_objects else None
                 if poses:
                     task.see_poses(world.poses()[:, 0])

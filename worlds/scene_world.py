@@ -10,7 +10,7 @@ sensing.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Collection, Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -54,6 +54,10 @@ class SceneWorld:
     # -- what an engine provides ---------------------------------------------------------
     def _xy(self) -> np.ndarray:
         """``(batch, robots, 2)`` the robots' positions now."""
+        raise NotImplementedError
+
+    def events(self) -> dict[str, np.ndarray]:
+        """Per-step facts a fitness needs (``World.events``): the engine's."""
         raise NotImplementedError
 
     # -- shared steps of reset and step ---------------------------------------------------
@@ -103,22 +107,38 @@ class SceneWorld:
             raise ValueError(f"wheels must be {self._wheels.shape}, got {wheels.shape}")
         return wheels
 
-    def _zone_events(self) -> dict[str, Any]:
-        """The events of every scene: contact, zones, battery, the wheel commands applied.
+    def _zone_events(self, names: Collection[str] | None = None) -> dict[str, Any]:
+        """The events of every scene: contact, zones, battery, the wheel commands applied
+        (those of ``names`` alone, when given: each is made only if asked for).
 
         ``contact`` (this robot touches another robot) comes from the poses alone
         (:func:`evosub.worlds.contact.robot_contact`), the same rule in both engines.
         """
-        return {
-            "collision": self._collision.copy(),
-            "contact": robot_contact(self._xy(), self._radii),
-            "zone": self.zones.first(self._inside),
-            "on_charger": self.zones.of_kind(self._inside, "charger"),
-            "on_reward": self.zones.of_kind(self._inside, "reward"),
-            "in_poison": self.zones.of_kind(self._inside, "poison"),
-            "battery_empty": self._battery <= 0.0,
-            "wheels": self._wheels.copy(),
-        }
+        every = names is None
+        names = () if names is None else names
+        inside, zones = self._inside, self.zones
+        out: dict[str, Any] = {}
+        if every or "collision" in names:
+            out["collision"] = self._collision.copy()
+        if every or "contact" in names:
+            out["contact"] = robot_contact(self._xy(), self._radii)
+        if every or "zone" in names:
+            out["zone"] = zones.first(inside)
+        for key, kind in (("on_charger", "charger"), ("on_reward", "reward"),
+                          ("in_poison", "poison")):
+            if every or key in names:
+                out[key] = zones.of_kind(inside, kind)
+        if every or "battery_empty" in names:
+            out["battery_empty"] = self._battery <= 0.0
+        if every or "wheels" in names:
+            out["wheels"] = self._wheels.copy()
+        return out
+
+    def events_of(self, names: Collection[str]) -> dict[str, np.ndarray]:
+        """The events of ``names`` (those of them the world has): ``events()`` restricted, for
+        a task that reads a few of them (:attr:`evosub.worlds.tasks.Task.reads`). An engine
+        that can make fewer overrides this."""
+        return {k: v for k, v in self.events().items() if k in names}
 
     # -- the protocol's shared parts -------------------------------------------------------
     def observations(self) -> dict[str, np.ndarray]:

@@ -16,7 +16,7 @@ stream for the sensor noise.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Collection, Mapping, Sequence
 
 import numpy as np
 
@@ -155,11 +155,22 @@ class KinematicWorld(SceneWorld):
 
     def events(self) -> dict[str, np.ndarray]:
         """Per-step facts a fitness needs, each ``(batch, robots)`` (see ``World.events``)."""
-        out = self._zone_events()
+        return self._events(None)
+
+    def events_of(self, names: Collection[str]) -> dict[str, np.ndarray]:
+        """The events of ``names`` alone, each made only if asked for (the same arrays as
+        :meth:`events`'s)."""
+        return self._events(names)
+
+    def _events(self, names: Collection[str] | None) -> dict[str, np.ndarray]:
+        out = self._zone_events(names)
         if self._has_gripper:
-            out["holding"] = self._gripi[..., HELD].copy()
-            out["grasped"] = self._gripi[..., GRASPED] != 0
-            out["released"] = self._gripi[..., RELEASED] != 0
+            if names is None or "holding" in names:
+                out["holding"] = self._gripi[..., HELD].copy()
+            if names is None or "grasped" in names:
+                out["grasped"] = self._gripi[..., GRASPED] != 0
+            if names is None or "released" in names:
+                out["released"] = self._gripi[..., RELEASED] != 0
         return out
 
     def object_positions(self) -> np.ndarray:

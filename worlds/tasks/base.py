@@ -36,6 +36,10 @@ class Task:
         needs_objects: Whether ``step`` needs the object positions.
         needs_poses: Whether the task is shown the robot's pose (:meth:`see_poses`): no
             sensor channel carries it, and a coverage score is made of it.
+        reads: The events :meth:`step` reads, or ``None``: any. The episode runner then has
+            the world make those alone each step (where it can: ``events_of``), and fetches
+            any other one the step asks for after all, so a wrong list costs time, never a
+            number.
         world: The world the task brings with it (``"pole"``: the cart-pole), or ``None`` for
             a task scored in an experiment's scene.
         signals: ``{actuator: parameter}``: world actuators driven by a controller signal
@@ -54,6 +58,7 @@ class Task:
     """Whether the task scores what a gripper does (it reads the ``holding`` event), so that
     its world must give a robot a gripper: checked when the experiment is read."""
     needs_poses: ClassVar[bool] = False
+    reads: ClassVar[frozenset[str] | None] = None
     world: ClassVar[str | None] = None
     signals: ClassVar[Mapping[str, str]] = {}
     per_robot: ClassVar[bool] = False

@@ -75,6 +75,8 @@ class PhiTask(Task):
         life: Actions the life is normalised by; set by the evaluator to the episode's steps.
     """
 
+    reads: ClassVar[frozenset[str] | None] = frozenset({"wheels", "battery_empty", "on_charger"})
+
     def __post_init__(self) -> None:
         super().__post_init__()
         self._sum = np.zeros(0)
@@ -149,6 +151,8 @@ class CollectTask(PhiTask):
 
     needs_objects: ClassVar[bool] = True
     needs_gripper: ClassVar[bool] = True
+    reads: ClassVar[frozenset[str] | None] = frozenset(
+        {"wheels", "battery_empty", "on_charger", "holding"})
     grasp_bonus: float = 0.5
     release_bonus: float = 0.5
     settle: int = 10
