@@ -45,9 +45,10 @@ def phi_step(wheels: np.ndarray, ir: np.ndarray, empty: np.ndarray, charger: np.
         dead[p] = dead[p] + 1 if (empty[p] and not charger[p]) else 0
 
 
-def _fits(array: Any, dtype: type, ndim: int, rows: int) -> bool:
-    return (isinstance(array, np.ndarray) and array.dtype == dtype and array.ndim == ndim
-            and array.shape[0] == rows)
+_DTYPES = [np.dtype(np.float64), np.dtype(np.float64), np.dtype(np.bool_), np.dtype(np.bool_),
+           np.dtype(np.float64), np.dtype(np.int64)]
+"""What :func:`phi_step` takes: wheels, ir, empty, charger, total, dead."""
+_ARRAYS = (np.ndarray,) * len(_DTYPES)
 
 
 class CompiledPhi:
@@ -71,10 +72,12 @@ class CompiledPhi:
         p = total.shape[0]
         wheels, ir = events["wheels"], obs["ir"]
         empty, charger = events["battery_empty"], events["on_charger"]
-        if not (_fits(wheels, np.float64, 2, p) and wheels.shape[1] == 2
-                and _fits(ir, np.float64, 2, p) and ir.shape[1] > 0
-                and _fits(empty, np.bool_, 1, p) and _fits(charger, np.bool_, 1, p)
-                and _fits(total, np.float64, 1, p) and _fits(dead, np.int64, 1, p)):
+        arrays = (wheels, ir, empty, charger, total, dead)
+        if not (all(map(isinstance, arrays, _ARRAYS))
+                and [a.dtype for a in arrays] == _DTYPES
+                and wheels.shape == (p, 2) and ir.ndim == 2 and ir.shape[0] == p
+                and ir.shape[1] > 0
+                and empty.shape == charger.shape == dead.shape == total.shape == (p,)):
             task.step(obs, commands, events, objects)  # not what the kernel is built for
             return
         phi_step(wheels, ir, empty, charger, total, dead)

@@ -44,3 +44,33 @@ def test_inputs_it_is_not_built_for_go_to_the_task() -> None:
     for t in (plain, fast):
         t.step({"ir": np.zeros((3, 8))}, {}, events)
     assert np.array_equal(plain._sum, task._sum)
+
+
+def test_every_other_kind_of_input_goes_to_the_task_too() -> None:
+    """Lists, other dtypes, other shapes: the compiled step must not take them (the kernel
+    would read them wrong or not at all); the task's own step gives its numbers or its error."""
+    p = 3
+    good = {"wheels": np.full((p, 2), 0.5), "battery_empty": np.zeros(p, bool),
+            "on_charger": np.zeros(p, bool)}
+    cases = [({}, {"ir": np.full((p, 8), 0.2).tolist()}),
+             ({"battery_empty": np.zeros(p, dtype=np.int64)}, {}),
+             ({"on_charger": [False] * p}, {}),
+             ({"wheels": np.full((p, 3), 0.5)}, {}),
+             ({"wheels": np.full((p, 2, 1), 0.5)}, {}),
+             ({}, {"ir": np.full((p, 0), 0.2)}),
+             ({}, {"ir": np.full((1, 8), 0.2)}),
+             ({"battery_empty": np.zeros((p, 1), bool)}, {})]
+    for events_change, obs_change in cases:
+        events = {**good, **events_change}
+        obs = {"ir": np.full((p, 8), 0.2), **obs_change}
+        plain, task = PhiTask(life=5), PhiTask(life=5)
+        fast = CompiledPhi(task)
+        outcome = []
+        for t in (plain, fast):
+            t.reset(p)
+            try:
+                t.step(obs, {}, events)
+                outcome.append(("ok", t._sum.tolist(), t._dead.tolist()))
+            except Exception as exc:  # noqa: BLE001 - the same error either way
+                outcome.append((type(exc).__name__, str(exc)))
+        assert outcome[0] == outcome[1], (events_change, obs_change)

@@ -64,6 +64,13 @@ class KinematicWorld(SceneWorld):
         self._unread = (np.zeros((batch, self.n_robots, self._layout.n_sectors)),
                         np.zeros((batch, self.n_robots, 1)), np.zeros((batch, self.n_robots, 2)))
         self._ir_count = s
+        lay = self._layout  # the kernel's arguments that never change, in its order
+        self._fixed = (lay.solids, len(lay.boxes) + len(lay.cylinders), lay.robots, lay.ir_ends,
+                       lay.ir_table, lay.sensor_axes, lay.cam_angles, lay.cam_ends,
+                       lay.cam_bounds, lay.lights, lay.zones, scene.control_dt, lay.substeps,
+                       lay.step_limit, scene.noise)
+        self._camera = "camera" in self.channels
+        self._n_zones = len(self.zones.names)
 
     # -- life cycle ---------------------------------------------------------------------
     def reset(
@@ -187,34 +194,30 @@ class KinematicWorld(SceneWorld):
         Unless ``everyone``, the held entries (:meth:`hold`) are skipped and keep their last
         readings, events and applied commands.
         """
-        b, r, lay = self.batch, self.n_robots, self._layout
+        b, r = self.batch, self.n_robots
         held = None if everyone else self._held
         if held is not None:
             before = (self._obs, self._collision, self._inside)
         ir, light = np.empty((2, b, r, self._ir_count))  # each C-contiguous, as the kernel's
         floor = np.empty((b, r, 1))
         camera, barrier, gstate = self._unread
-        if "camera" in self.channels:
-            camera = np.zeros((b, r, lay.n_sectors))
+        if self._camera:
+            camera = np.zeros((b, r, self._layout.n_sectors))
         if self._has_gripper:
             barrier, gstate = np.zeros((b, r, 1)), np.zeros((b, r, 2))
         self._collision = np.empty((b, r), dtype=bool)
-        self._inside = np.empty((b, r, len(self.zones.names)), dtype=bool)
+        self._inside = np.empty((b, r, self._n_zones), dtype=bool)
         advance(
             move, self._everyone if held is None else ~held,
             self._wheels, self._pose, self._battery, self._on_charger, self._objects,
-            self._grip, self._gripi, self._zone_enabled, self._rng, self._cache,
-            lay.solids, len(lay.boxes) + len(lay.cylinders), lay.robots, lay.ir_ends, lay.ir_table,
-            lay.sensor_axes,
-            lay.cam_angles, lay.cam_ends, lay.cam_bounds, lay.lights, lay.zones,
-            self.scene.control_dt, lay.substeps, lay.step_limit, self.scene.noise,
+            self._grip, self._gripi, self._zone_enabled, self._rng, self._cache, *self._fixed,
             ir, light, floor, camera, barrier, gstate, self._collision, self._inside,
         )
         self._obs = {"ir": ir, "light": light, "floor": floor,
                      "battery": self._battery[..., None].copy()}
         if self._has_gripper:
             self._obs.update({"barrier": barrier, "gripper_state": gstate})
-        if "camera" in self.channels:
+        if self._camera:
             self._obs["camera"] = camera
         if held is not None:
             obs, collision, inside = before
