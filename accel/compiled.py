@@ -31,6 +31,9 @@ from evosub.accel.plan import MAX_CHANNELS, make_plan, unsupported
 from evosub.arbitration import Controller, StepInfo
 from evosub.arbitration.stack import split_weights
 
+_SHAPE, _DTYPE = operator.attrgetter("shape"), operator.attrgetter("dtype")
+_PARAMS = operator.attrgetter("network.params")  # a module's activation genes
+
 
 def accelerate(controller: Any) -> Any:
     """``controller`` with the compiled step when :func:`~evosub.accel.plan.unsupported`
@@ -95,7 +98,7 @@ class CompiledController:
     def _tables(self, p: int) -> None:
         """Activation weights ``(M, P, N)`` and link bit sets ``(P, M)``, rebuilt when the
         controller's parameters or batch changed (an install: once per chunk)."""
-        params = [m.network.params for m in self._mods]
+        params = list(map(_PARAMS, self._mods))
         links = self.controller.links
         if (p == self._batch and links is self._links
                 and list(map(id, params)) == self._param_ids):  # self._params keeps them alive
@@ -190,7 +193,8 @@ class CompiledController:
         chans = [sig[c] if signal else obs[c] for c, signal in self._sources]
         if len(self._shapes) != len(chans) or self._shapes[0][0] != p:
             self._shapes = [(p, w) for w in plan.widths]
-        if [a.shape for a in chans] != self._shapes or [a.dtype for a in chans] != self._dtypes:
+        if (list(map(_SHAPE, chans)) != self._shapes
+                or list(map(_DTYPE, chans)) != self._dtypes):
             return ctl.step(obs)  # not what the kernels take as they are: float64 (P, width)
         self._tables(p)
         if not self._is_bound(p):
