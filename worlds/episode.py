@@ -38,6 +38,7 @@ from evosub.worlds.protocol import Seed, World
 from evosub.worlds.seed_batch import SeedBatch
 from evosub.worlds.seeds import as_sequences, children
 
+_all = np.logical_and.reduce  # ``x.all()`` of a (P,) array, in one C call
 StepHook = Callable[[int, dict[str, np.ndarray], dict[str, np.ndarray]], None]
 TrialHook = Callable[[int, np.ndarray], None]
 
@@ -308,6 +309,7 @@ def play(
         poses = task is not None and getattr(task, "needs_poses", False)
         reads = None if task is None else getattr(task, "reads", None)
         if task is not None:
+            objects_too, done = task.needs_objects, task.done  # read once a trial, not a step
             task.start_trial(trial, side)
             if poses:
                 task.see_poses(world.poses()[:, 0])
@@ -315,7 +317,7 @@ def play(
             on_trial(trial, side)
         view = robot_view(obs)
         for _ in range(length):
-            if task is not None and task.done().all():
+            if task is not None and _all(done()):  # ndarray.all without its Python wrapper
                 break  # nothing can change any fitness in this trial any more
             commands = controller.step(view)
             obs = world.step({r: c[:, None] for r, c in commands.items()})
@@ -324,7 +326,7 @@ def play(
                 after_step()
             if task is not None:
                 events = _step_events(world, reads)
-                objects = world.object_positions() if task.needs_objects else None
+                objects = world.object_positions() if objects_too else None
                 if poses:
                     task.see_poses(world.poses()[:, 0])
                 task.step(view, commands, events, objects)
