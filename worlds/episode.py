@@ -35,8 +35,10 @@ import numpy as np
 
 from evosub.errors import SpecValueError, bad_value
 from evosub.worlds.protocol import Seed, World
+from evosub.worlds.seed_batch import SeedBatch
 from evosub.worlds.seeds import as_sequences, children
 
+_all = np.logical_and.reduce  # ``x.all()`` of a (P,) array, in one C call
 StepHook = Callable[[int, dict[str, np.ndarray], dict[str, np.ndarray]], None]
 TrialHook = Callable[[int, np.ndarray], None]
 
@@ -219,6 +221,50 @@ def episode_streams(seeds: Sequence[Seed], schedules: bool = True) -> tuple[list
             [np.random.default_rng(t[2]) for t in triples] if schedules else [])
 
 
+def _play_streams(
+    seeds: Sequence[Seed], plan: TrialPlan
+) -> tuple[Sequence, Sequence, Sequence, Callable[[int], Sequence]]:
+    """:func:`episode_streams` for :func:`play`, and each later trial's world seeds
+    (``trial_seeds(k)``: the world seeds' ``k``-th children).
+
+    As a :class:`~evosub.worlds.seed_batch.SeedBatch` when the seeds allow it (the same seeds
+    and generators, their pools and states made for the whole batch at once), otherwise one
+    by one."""
+    held = SeedBatch.of(seeds)
+    if held is None:
+        world_seeds, rngs, schedule_rngs = episode_streams(seeds, schedules=plan.draws_sides)
+        later = [children(s, plan.trials - 1) if plan.trials > 1 else [] for s in world_seeds]
+        return world_seeds, rngs, schedule_rngs, lambda k: [s[k] for s in later]
+    worlds = held.child(0)
+    schedules = held.child(2).generators() if plan.draws_sides else []
+    return worlds, held.child(1).generators(), schedules, worlds.child
+
+
+class _StepEvents(dict):
+    """Robot 0's events of the step just taken: those the task :attr:`reads`, and any other it
+    asks for after all, fetched from the world then (it is still at that step)."""
+
+    def __init__(self, world: World, events: Mapping[str, np.ndarray]) -> None:
+        super().__init__(events)
+        self._world = world
+
+    def __missing__(self, key: str) -> np.ndarray:
+        for k, v in self._world.events().items():
+            self.setdefault(k, v[:, 0])
+        if not dict.__contains__(self, key):
+            raise KeyError(key)
+        return dict.__getitem__(self, key)
+
+
+def _step_events(world: World, reads: frozenset[str] | None) -> dict[str, np.ndarray]:
+    """Robot 0's events for the task: all of them, or those it reads where the world can make
+    just those (``events_of``)."""
+    pick = None if reads is None else getattr(world, "events_of", None)
+    if pick is None:
+        return {k: v[:, 0] for k, v in world.events().items()}
+    return _StepEvents(world, {k: v[:, 0] for k, v in pick(reads).items()})
+
+
 def robot_view(obs: dict[str, np.ndarray], robot: int = 0) -> dict[str, np.ndarray]:
     """One robot's channels, ``(P, width)``, from the world's ``(P, robots, width)``."""
     return {k: v[:, robot] for k, v in obs.items()}
@@ -246,8 +292,7 @@ def play(
     observation.
     """
     batch = len(seeds)
-    world_seeds, rngs, schedule_rngs = episode_streams(seeds, schedules=plan.draws_sides)
-    trial_seeds = [children(s, plan.trials - 1) if plan.trials > 1 else [] for s in world_seeds]
+    world_seeds, rngs, schedule_rngs, trial_seeds = _play_streams(seeds, plan)
     index = np.zeros(batch, dtype=np.int64) if epochs is None else np.asarray(epochs)
     first = plan.first_sides(index, schedule_rngs)
     obs = world.reset(world_seeds)
@@ -255,14 +300,16 @@ def play(
     t = 0
     for trial, length in enumerate(plan.trial_steps):
         if trial > 0:
-            obs = world.reset([s[trial - 1] for s in trial_seeds])
+            obs = world.reset(trial_seeds(trial - 1))
             controller.reset(np.ones(batch, dtype=bool), scope="episode")
         side = plan.side(first, trial)
         if plan.reward is not None or plan.poison is not None:
             plan.apply_zones(world, side, trial)
             obs = world.observations()  # the floor as the switched zones make it
         poses = task is not None and getattr(task, "needs_poses", False)
+        reads = None if task is None else getattr(task, "reads", None)
         if task is not None:
+            objects_too, done = task.needs_objects, task.done  # read once a trial, not a step
             task.start_trial(trial, side)
             if poses:
                 task.see_poses(world.poses()[:, 0])
@@ -270,7 +317,7 @@ def play(
             on_trial(trial, side)
         view = robot_view(obs)
         for _ in range(length):
-            if task is not None and task.done().all():
+            if task is not None and _all(done()):  # ndarray.all without its Python wrapper
                 break  # nothing can change any fitness in this trial any more
             commands = controller.step(view)
             obs = world.step({r: c[:, None] for r, c in commands.items()})
@@ -278,8 +325,8 @@ def play(
             if after_step is not None:
                 after_step()
             if task is not None:
-                events = {k: v[:, 0] for k, v in world.events().items()}
-                objects = world.object_positions() if task.needs_objects else None
+                events = _step_events(world, reads)
+                objects = world.object_positions() if objects_too else None
                 if poses:
                     task.see_poses(world.poses()[:, 0])
                 task.step(view, commands, events, objects)

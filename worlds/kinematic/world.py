@@ -16,7 +16,7 @@ stream for the sensor noise.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Collection, Mapping, Sequence
 
 import numpy as np
 
@@ -64,6 +64,13 @@ class KinematicWorld(SceneWorld):
         self._unread = (np.zeros((batch, self.n_robots, self._layout.n_sectors)),
                         np.zeros((batch, self.n_robots, 1)), np.zeros((batch, self.n_robots, 2)))
         self._ir_count = s
+        lay = self._layout  # the kernel's arguments that never change, in its order
+        self._fixed = (lay.solids, len(lay.boxes) + len(lay.cylinders), lay.robots, lay.ir_ends,
+                       lay.ir_table, lay.sensor_axes, lay.cam_angles, lay.cam_ends,
+                       lay.cam_bounds, lay.lights, lay.zones, scene.control_dt, lay.substeps,
+                       lay.step_limit, scene.noise)
+        self._camera = "camera" in self.channels
+        self._n_zones = len(self.zones.names)
 
     # -- life cycle ---------------------------------------------------------------------
     def reset(
@@ -80,7 +87,9 @@ class KinematicWorld(SceneWorld):
         self._any_held = bool(self._held.any())
         restarted = np.flatnonzero(todo).tolist()
         # default_rng(seed)'s PCG64 state: all at once from the seeds' pools, or one by one
-        states = seed_states([seeds[i] for i in restarted])
+        batched = getattr(seeds, "pcg64_states", None)  # a SeedBatch: made for all at once
+        states = (batched()[restarted] if batched is not None
+                  else seed_states([seeds[i] for i in restarted]))
         if states is not None:
             self._rng[restarted] = states
         else:
@@ -153,11 +162,22 @@ class KinematicWorld(SceneWorld):
 
     def events(self) -> dict[str, np.ndarray]:
         """Per-step facts a fitness needs, each ``(batch, robots)`` (see ``World.events``)."""
-        out = self._zone_events()
+        return self._events(None)
+
+    def events_of(self, names: Collection[str]) -> dict[str, np.ndarray]:
+        """The events of ``names`` alone, each made only if asked for (the same arrays as
+        :meth:`events`'s)."""
+        return self._events(names)
+
+    def _events(self, names: Collection[str] | None) -> dict[str, np.ndarray]:
+        out = self._zone_events(names)
         if self._has_gripper:
-            out["holding"] = self._gripi[..., HELD].copy()
-            out["grasped"] = self._gripi[..., GRASPED] != 0
-            out["released"] = self._gripi[..., RELEASED] != 0
+            if names is None or "holding" in names:
+                out["holding"] = self._gripi[..., HELD].copy()
+            if names is None or "grasped" in names:
+                out["grasped"] = self._gripi[..., GRASPED] != 0
+            if names is None or "released" in names:
+                out["released"] = self._gripi[..., RELEASED] != 0
         return out
 
     def object_positions(self) -> np.ndarray:
@@ -174,34 +194,30 @@ class KinematicWorld(SceneWorld):
         Unless ``everyone``, the held entries (:meth:`hold`) are skipped and keep their last
         readings, events and applied commands.
         """
-        b, r, lay = self.batch, self.n_robots, self._layout
+        b, r = self.batch, self.n_robots
         held = None if everyone else self._held
         if held is not None:
             before = (self._obs, self._collision, self._inside)
         ir, light = np.empty((2, b, r, self._ir_count))  # each C-contiguous, as the kernel's
         floor = np.empty((b, r, 1))
         camera, barrier, gstate = self._unread
-        if "camera" in self.channels:
-            camera = np.zeros((b, r, lay.n_sectors))
+        if self._camera:
+            camera = np.zeros((b, r, self._layout.n_sectors))
         if self._has_gripper:
             barrier, gstate = np.zeros((b, r, 1)), np.zeros((b, r, 2))
         self._collision = np.empty((b, r), dtype=bool)
-        self._inside = np.empty((b, r, len(self.zones.names)), dtype=bool)
+        self._inside = np.empty((b, r, self._n_zones), dtype=bool)
         advance(
             move, self._everyone if held is None else ~held,
             self._wheels, self._pose, self._battery, self._on_charger, self._objects,
-            self._grip, self._gripi, self._zone_enabled, self._rng, self._cache,
-            lay.solids, len(lay.boxes) + len(lay.cylinders), lay.robots, lay.ir_ends, lay.ir_table,
-            lay.sensor_axes,
-            lay.cam_angles, lay.cam_ends, lay.cam_bounds, lay.lights, lay.zones,
-            self.scene.control_dt, lay.substeps, lay.step_limit, self.scene.noise,
+            self._grip, self._gripi, self._zone_enabled, self._rng, self._cache, *self._fixed,
             ir, light, floor, camera, barrier, gstate, self._collision, self._inside,
         )
         self._obs = {"ir": ir, "light": light, "floor": floor,
                      "battery": self._battery[..., None].copy()}
         if self._has_gripper:
             self._obs.update({"barrier": barrier, "gripper_state": gstate})
-        if "camera" in self.channels:
+        if self._camera:
             self._obs["camera"] = camera
         if held is not None:
             obs, collision, inside = before
