@@ -12,11 +12,7 @@ and poison schedules and a CTRNN kept across trials (ctrnn_tmaze).
 
 from __future__ import annotations
 
-import hashlib
-import math
-
 import numpy as np
-from numba import njit
 
 from evosub.commands.runs import prepare_experiment
 from evosub.run.evaluate import Chunk, ChunkEvaluator
@@ -60,33 +56,3 @@ def record_all() -> dict[str, np.ndarray]:
     """Every case, keys prefixed with the case's name."""
     return {f"{name}/{k}": v for name in CASES for k, v in record_case(name).items()}
 
-
-@njit(cache=False)
-def _compiled_math(x: np.ndarray, out: np.ndarray) -> None:
-    for i in range(x.size):
-        v = x[i]
-        out[0, i] = math.tanh(v)
-        out[1, i] = math.exp(v)
-        out[2, i] = math.sin(v)
-        out[3, i] = math.cos(v)
-        out[4, i] = math.atan2(v, 1.0 + v * v)
-        out[5, i] = math.log(1.0 + v * v)
-
-
-def numerics_fingerprint() -> str:
-    """A hash of this machine's float64 transcendental functions on fixed inputs: numpy's
-    ufuncs and numba's compiled ``math``.
-
-    The same code gives last-bit differences on another CPU: numpy picks its ufunc loops by
-    the CPU's SIMD extensions at run time (on AVX-512 machines, SVML-based tanh, exp, sin, …;
-    on AVX2 ones, others), and glibc's libm, which compiled code calls, has CPU-specific
-    variants too. A recording is bit-exact only where this fingerprint is the recorder's."""
-    x = np.linspace(-7.0, 7.0, 4001)
-    ufuncs = [np.tanh(x), np.exp(x), np.sin(x), np.cos(x), np.arctan2(x, 1.0 + x * x),
-              np.log1p(x * x), np.hypot(x, 0.5)]
-    compiled = np.empty((6, x.size))
-    _compiled_math(x, compiled)
-    digest = hashlib.sha256()
-    for a in [*ufuncs, compiled]:
-        digest.update(np.ascontiguousarray(a).tobytes())
-    return digest.hexdigest()

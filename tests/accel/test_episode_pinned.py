@@ -4,7 +4,7 @@ of commit 8edafe2 by ``fixtures/record_episodes.py``): the raw fitness and the s
 world batch ended in — observations, events, poses, objects, the controller's last step.
 
 Bit for bit holds on a machine whose float64 functions give the recorder's last bits
-(:func:`episode_pinning.numerics_fingerprint`; the file keeps the recorder's). On another CPU
+(:func:`numerics.fingerprint`; the file keeps the recorder's). On another CPU
 the same code differs in the last bits (numpy's ufunc loops and libm are chosen by CPU: an
 Intel Xeon with AVX-512 and an AMD EPYC without it disagreed by at most 4e-14 in positions,
 1.6e-15 in fitness, in 38 of ~20,000 numbers); there the floats are compared within
@@ -17,11 +17,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from episode_pinning import CASES, numerics_fingerprint, record_case
+from episode_pinning import CASES, record_case
+from numerics import fingerprint
 
 PINNED = np.load(Path(__file__).parent / "fixtures" / "episodes.npz", allow_pickle=False)
 RTOL, ATOL = 1e-11, 1e-12  # last bits, amplified over a chunk's few hundred steps
-SAME_NUMERICS = str(PINNED["numerics"]) == numerics_fingerprint()
+SAME_NUMERICS = str(PINNED["numerics"]) == fingerprint()
 
 
 @pytest.mark.parametrize("name", sorted(CASES))
@@ -41,5 +42,8 @@ def test_an_evaluated_chunk_ends_bit_identically(name: str) -> None:
 
 def test_the_fingerprint_tells_the_machines_last_bits() -> None:
     """Stable on one machine, and a fixed 64-hex digest (the fixture's is one too)."""
-    assert numerics_fingerprint() == numerics_fingerprint()
+    fingerprint.cache_clear()
+    first = fingerprint()
+    fingerprint.cache_clear()
+    assert fingerprint() == first
     assert len(str(PINNED["numerics"])) == 64

@@ -4,6 +4,8 @@ exactly as they did then (fixtures/*.json, fixtures/controllers.npz).
 Recorded once by ``fixtures/record.py`` with the code of commit a888b80: the recharge and
 collect experiments exported (``evosub export``), collect with random genes, links and
 learned state (a champion's ``controller`` record), and two flat generic modules (ESP, CTRNN).
+On a CPU kind whose last bits differ, the copy of the actions recorded for it is read
+(:mod:`numerics`).
 """
 
 from __future__ import annotations
@@ -13,10 +15,12 @@ import json
 import numpy as np
 import pytest
 from arb_pinning import FILES, FIXTURES, load, record_controller
+from numerics import recording_for_here, unknown_machine
 
 from evosub.arbitration import Controller
 
-PINNED = np.load(FIXTURES / "controllers.npz", allow_pickle=False)
+RECORDING = FIXTURES / "controllers.npz"
+PINNED = np.load(recording_for_here(RECORDING), allow_pickle=False)
 
 
 @pytest.mark.parametrize("name", FILES)
@@ -25,7 +29,7 @@ def test_old_controller_files_act_bit_identically(name: str):
     want = {k[len(name) + 1:]: PINNED[k] for k in PINNED.files if k.startswith(f"{name}/")}
     assert set(got) == set(want)
     for key, arr in want.items():
-        assert np.array_equal(got[key], arr), f"{name}: {key} differs"
+        assert np.array_equal(got[key], arr), f"{name}: {key} differs{unknown_machine(RECORDING)}"
 
 
 @pytest.mark.parametrize("name", FILES)

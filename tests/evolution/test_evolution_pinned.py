@@ -6,7 +6,10 @@ their own ask/tell/state code): ``python tests/evolution/test_evolution_pinned.p
 Each generation is pinned by a SHA-256 prefix of the asked genomes' bytes, of the fitness told,
 and of the generation's statistics as JSON (floats by ``repr``, so exact); the final champion by
 its fitness and its genes' digest. A change in any drawn number, in the order of the draws or in
-the non-finite handling shows up here.
+the non-finite handling shows up here. The ESP cases' fitness functions use numpy's
+transcendental functions, whose last bits depend on the CPU kind: on a machine with a digest
+file for its kind (``fixtures/pinned.<fingerprint>.json``, :mod:`numerics`; written by running
+this file there with the code above) that file's digests are the pins.
 """
 
 from __future__ import annotations
@@ -14,10 +17,12 @@ from __future__ import annotations
 import hashlib
 import json
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
+from numerics import recording_for_here, unknown_machine
 
 from evosub.evolution import ESP, ESPGroup, GeneticAlgorithm
 from evosub.genomes import GenomeLayout, Segment
@@ -268,9 +273,14 @@ PINNED: dict[str, dict[str, Any]] = {
 }
 
 
+RECORDING = Path(__file__).parent / "fixtures" / "pinned.json"  # the originals are PINNED above
+HERE_PINS = recording_for_here(RECORDING)
+EXPECTED = json.loads(HERE_PINS.read_text()) if HERE_PINS.is_file() else PINNED
+
+
 @pytest.mark.parametrize("name", sorted(RUNS))
 def test_run_is_bit_identical_to_the_recorded_one(name: str) -> None:
-    assert RUNS[name]() == PINNED[name]
+    assert RUNS[name]() == EXPECTED[name], f"{name} differs{unknown_machine(RECORDING)}"
 
 
 if __name__ == "__main__":
