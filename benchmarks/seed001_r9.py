@@ -3,6 +3,7 @@
     python benchmarks/seed001_r9.py curves runs/r9_avoid_10 runs/r9_switch ... --out docs/results/r9
     python benchmarks/seed001_r9.py replay runs/r9_switch/seed-0 --out docs/results/r9
     python benchmarks/seed001_r9.py check runs/r9_switch/seed-0 --episodes 10
+    python benchmarks/seed001_r9.py compare runs/r9_switch runs/r9_switch_evosub --episodes 30
     python benchmarks/seed001_r9.py rl runs/r9_switch/seed-* --out docs/results/r9
 
 ``curves``: the mean over a sweep's runs of the best and of the population's mean fitness per
@@ -10,6 +11,7 @@ generation (the paper's figs. 5 and 7), and how many runs reach a fitness (2,000
 ``replay``: one pybullet episode of a champion among the moving obstacles (fig. 9): the
 robot's path coloured by the module driving the wheels, the moving robots' paths, the goals.
 ``check``: the champion on fresh episodes on each engine (its pybullet transfer).
+``compare``: every champion of each sweep on the same fresh episodes (the two encodings).
 ``rl``: collisions and reward per learning epoch of 100 steps (fig. 10) — Q-learning during
 life (``experiments/r9_qlearning.yaml``) against the evolved switcher, in the same world,
 on the same seeds, over the same 8 trials of 500 steps (robot re-placed and goals back each
@@ -153,6 +155,70 @@ def check(run: Path, episodes: int, engines: list[str]) -> None:
               f"{int(task.deadlocked.sum())}, goals {task.reached.tolist()}")
 
 
+def compare(sweeps: list[Path], out: Path, episodes: int, engine: str, name: str) -> None:
+    """Every champion of each sweep on the same ``episodes`` fresh episodes (seeds 5000...):
+    the encodings compared on what their champions do, not on their own re-checks.
+
+    Writes ``{name}.csv`` (a row per champion), ``{name}.png`` (each champion's mean fitness
+    and its share of episodes with every goal, per sweep) and prints a two-sample t-test
+    between the first two sweeps' champion means."""
+    from seed003_r4 import t_test  # the R4 report's pooled-variance t-test (no scipy here)
+
+    plan = prepare_experiment(str(ROOT / "experiments" / "r9_switch.yaml")).plan()
+    seeds = [5000 + i for i in range(episodes)]
+    rows: list[dict[str, object]] = []
+    for sweep in sweeps:
+        for run in sorted(p for p in sweep.glob("seed-*") if (p / "champion.json").is_file()):
+            champion = load_champion(run)
+            task = GoalsTask(life=plan.steps)
+            task.reset(episodes)
+            with make_world(champion.setup.world, episodes, engine) as world:
+                play(world, champion.controller(batch=episodes), seeds, plan, task=task)
+            fit = task.fitness()
+            rows.append({"sweep": sweep.name, "run": run.name, "mean": float(fit.mean()),
+                         "all_goals": int((fit >= 2000).sum()),
+                         "collisions": int(task.collided.sum()),
+                         "deadlocks": int(task.deadlocked.sum()),
+                         "goals": float(np.mean(task.reached))})
+            print(f"{sweep.name}/{run.name}: mean {fit.mean():.0f}, all goals "
+                  f"{rows[-1]['all_goals']}, collisions {rows[-1]['collisions']}, deadlocks "
+                  f"{rows[-1]['deadlocks']}, goals per episode {rows[-1]['goals']:.2f}",
+                  flush=True)
+    out.mkdir(parents=True, exist_ok=True)
+    with (out / f"{name}.csv").open("w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+    names = [s.name for s in sweeps]
+    fig, axes = plt.subplots(1, 2, figsize=(9, 3.6))
+    for ax, key, label in ((axes[0], "mean", f"champion's mean fitness ({episodes} episodes)"),
+                           (axes[1], "all_goals", f"episodes with every goal (of {episodes})")):
+        for k, sweep_name in enumerate(names):
+            values = np.array([r[key] for r in rows if r["sweep"] == sweep_name], dtype=float)
+            jitter = np.linspace(-0.12, 0.12, values.size) if values.size > 1 else [0.0]
+            ax.scatter(k + np.asarray(jitter), values, color="#1f4e79", s=18)
+            ax.hlines(values.mean(), k - 0.25, k + 0.25, color="#c55a11", lw=2)
+        ax.set_xticks(range(len(names)), names, fontsize=8)
+        ax.set_xlim(-0.6, len(names) - 0.4)
+        ax.set_ylabel(label, fontsize=8)
+    fig.suptitle(f"champions on the same {episodes} fresh episodes, {engine} engine "
+                 "(dots: champions; bars: means)", fontsize=9)
+    save_figure(fig, out / f"{name}.png")
+    for sweep_name in names:
+        mine = [r for r in rows if r["sweep"] == sweep_name]
+        print(f"{sweep_name}: {len(mine)} champions, mean "
+              f"{np.mean([r['mean'] for r in mine]):.0f} (range "
+              f"{min(r['mean'] for r in mine):.0f}-{max(r['mean'] for r in mine):.0f}); every goal "
+              f"in {sum(int(r['all_goals']) for r in mine)} of {len(mine) * episodes} episodes; "
+              f"collisions {sum(int(r['collisions']) for r in mine)}, deadlocks "
+              f"{sum(int(r['deadlocks']) for r in mine)}")
+    if len(names) >= 2:
+        a, b = ([float(r["mean"]) for r in rows if r["sweep"] == n] for n in names[:2])
+        t, p_value = t_test(np.array(a), np.array(b))
+        print(f"t-test of the champion means, {names[0]} vs {names[1]}: t {t:.2f}, "
+              f"p {p_value:.3g}")
+
+
 def _per_epoch(world, policy, seeds: list[int], plan) -> tuple[np.ndarray, ...]:
     """``(entries, epochs)`` collisions, reward and goals, epochs of :data:`EPOCH` steps."""
     steps = plan.steps
@@ -247,16 +313,23 @@ def main() -> None:
     k.add_argument("run", type=Path)
     k.add_argument("--episodes", type=int, default=10)
     k.add_argument("--engines", nargs="+", default=["kinematic", "pybullet"])
+    m = sub.add_parser("compare", help="every champion of each sweep on the same fresh episodes")
+    m.add_argument("sweeps", nargs="+", type=Path)
+    m.add_argument("--episodes", type=int, default=30)
+    m.add_argument("--engine", default="kinematic")
+    m.add_argument("--name", default="encodings", help="the files' name, without extension")
     q = sub.add_parser("rl")
     q.add_argument("runs", nargs="+", type=Path, help="switching runs whose champions play")
     q.add_argument("--entries", type=int, default=10)
-    for p in (c, r, q):
+    for p in (c, r, m, q):
         p.add_argument("--out", type=Path, default=ROOT / "docs" / "results" / "r9")
     args = parser.parse_args()
     if args.what == "curves":
         curves(args.sweeps, args.out, args.reach, args.unfinished, args.name)
     elif args.what == "check":
         check(args.run, args.episodes, args.engines)
+    elif args.what == "compare":
+        compare(args.sweeps, args.out, args.episodes, args.engine, args.name)
     elif args.what == "replay":
         replay(args.run, args.out, args.seed, args.engine)
     else:
