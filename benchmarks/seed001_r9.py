@@ -24,6 +24,7 @@ from __future__ import annotations
 import argparse
 import csv
 import json
+import sys
 from pathlib import Path
 
 import matplotlib
@@ -138,17 +139,24 @@ def replay(run: Path, out: Path, seed: int, engine: str) -> None:
     print(f"{run}: {engine} seed {seed}: fitness {task.fitness()[0]:g} ({verdict})")
 
 
+def _fresh(run: Path, episodes: int, engine: str) -> GoalsTask:
+    """The run's champion on ``episodes`` fresh episodes (seeds 5000...) on ``engine``: the
+    task after them (fitness, collisions, deadlocks, goals reached per episode)."""
+    champion = load_champion(run)
+    plan = prepare_experiment(str(ROOT / "experiments" / "r9_switch.yaml")).plan()
+    task = GoalsTask(life=plan.steps)
+    task.reset(episodes)
+    with make_world(champion.setup.world, episodes, engine) as world:
+        play(world, champion.controller(batch=episodes), [5000 + i for i in range(episodes)],
+             plan, task=task)
+    return task
+
+
 def check(run: Path, episodes: int, engines: list[str]) -> None:
     """The champion on ``episodes`` fresh episodes (seeds 5000...) on each engine: the
     transfer of a champion chosen on the kinematic engine."""
-    champion = load_champion(run)
-    plan = prepare_experiment(str(ROOT / "experiments" / "r9_switch.yaml")).plan()
-    seeds = [5000 + i for i in range(episodes)]
     for engine in engines:
-        task = GoalsTask(life=plan.steps)
-        task.reset(episodes)
-        with make_world(champion.setup.world, episodes, engine) as world:
-            play(world, champion.controller(batch=episodes), seeds, plan, task=task)
+        task = _fresh(run, episodes, engine)
         fit = task.fitness()
         print(f"{run}: {engine}, {episodes} fresh episodes: mean {fit.mean():.0f}, all goals "
               f"{int((fit >= 2000).sum())}, collisions {int(task.collided.sum())}, deadlocks "
@@ -164,16 +172,17 @@ def compare(sweeps: list[Path], out: Path, episodes: int, engine: str, name: str
     between the first two sweeps' champion means."""
     from seed003_r4 import t_test  # the R4 report's pooled-variance t-test (no scipy here)
 
-    plan = prepare_experiment(str(ROOT / "experiments" / "r9_switch.yaml")).plan()
-    seeds = [5000 + i for i in range(episodes)]
+    runs = {sweep: sorted(p for p in sweep.glob("seed-*") if (p / "champion.json").is_file())
+            for sweep in sweeps}
+    for sweep, found in runs.items():
+        if not found:
+            print(f"seed001_r9.py compare: {sweep} holds no seed-*/champion.json (expected a "
+                  "sweep folder of finished runs)", file=sys.stderr)
+            raise SystemExit(2)
     rows: list[dict[str, object]] = []
-    for sweep in sweeps:
-        for run in sorted(p for p in sweep.glob("seed-*") if (p / "champion.json").is_file()):
-            champion = load_champion(run)
-            task = GoalsTask(life=plan.steps)
-            task.reset(episodes)
-            with make_world(champion.setup.world, episodes, engine) as world:
-                play(world, champion.controller(batch=episodes), seeds, plan, task=task)
+    for sweep, found in runs.items():
+        for run in found:
+            task = _fresh(run, episodes, engine)
             fit = task.fitness()
             rows.append({"sweep": sweep.name, "run": run.name, "mean": float(fit.mean()),
                          "all_goals": int((fit >= 2000).sum()),
