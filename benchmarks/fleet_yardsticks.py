@@ -26,6 +26,7 @@ from fleet import avoider
 from evosub.spec.fleet_experiment import fleet_path
 from evosub.spec.fleets import load_fleet
 from evosub.worlds.engines import make_world
+from evosub.worlds.fleet import ACTUATORS
 from evosub.worlds.tasks import task_class
 
 Policy = Callable[[dict[str, np.ndarray], np.random.Generator], dict[str, np.ndarray]]
@@ -34,9 +35,9 @@ Policy = Callable[[dict[str, np.ndarray], np.random.Generator], dict[str, np.nda
 def _constant(steering: int, throttle: int) -> Policy:
     def policy(obs: dict[str, np.ndarray], rng: np.random.Generator) -> dict[str, np.ndarray]:
         b, r = obs["laser"].shape[:2]
-        return {"steering": np.eye(5)[np.full((b, r), steering)],
-                "throttle": np.eye(3)[np.full((b, r), throttle)],
-                "memory": np.zeros((b, r, 2))}
+        return {"steering": np.eye(ACTUATORS["steering"])[np.full((b, r), steering)],
+                "throttle": np.eye(ACTUATORS["throttle"])[np.full((b, r), throttle)],
+                "memory": np.zeros((b, r, ACTUATORS["memory"]))}
     return policy
 
 
@@ -44,7 +45,8 @@ def fast_avoider(obs: dict[str, np.ndarray], rng: np.random.Generator) -> dict[s
     """The hand-set avoider's steering at top speed until the way ahead is under 2 m."""
     command = avoider(obs, rng)
     ahead = obs["laser"][..., 2:5].min(axis=2)
-    command["throttle"] = np.eye(3)[np.where(ahead > 2.0, 2, np.where(ahead > 0.8, 1, 0))]
+    speed = np.where(ahead > 2.0, 2, np.where(ahead > 0.8, 1, 0))
+    command["throttle"] = np.eye(ACTUATORS["throttle"])[speed]
     return command
 
 
