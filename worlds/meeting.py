@@ -37,7 +37,7 @@ class MeetingScore:
     role robot (see the module docstring)."""
 
     def __init__(self, make_task: Callable[[], Task], robots: Sequence[int], batch: int,
-                 bounds: Bounds | None) -> None:
+                 bounds: Bounds | None, walls: np.ndarray | None = None) -> None:
         self.robots = [int(r) for r in robots]
         first = make_task()
         self.shared = bool(getattr(first, "per_robot", False))
@@ -45,6 +45,8 @@ class MeetingScore:
         self.tasks = [first] if self.shared else [first] + [make_task() for _ in self.robots[1:]]
         for task in self.tasks:
             task.reset(batch, bounds)
+            if walls is not None:
+                task.see_walls(walls)
         self.needs_objects = any(t.needs_objects for t in self.tasks)
         self.needs_poses = any(t.needs_poses for t in self.tasks)
 

@@ -44,7 +44,7 @@ from evosub.worlds.episode import episode_streams, robot_view
 from evosub.worlds.meeting import MeetingScore
 from evosub.worlds.protocol import World
 from evosub.worlds.scene import SceneSpec
-from evosub.worlds.tasks import Bounds, Task, arena_bounds
+from evosub.worlds.tasks import Bounds, Task, arena_bounds, scene_walls
 
 try:
     from gymnasium import spaces
@@ -82,10 +82,11 @@ class EvosubParallelEnv(ParallelEnv):  # type: ignore[misc]
         assert isinstance(world, SceneSpec)
         self._setup(make_world(world, 1, engine), self.layout.spaces(scene=True),
                     lambda: self.spec_.task.build(life=steps), steps,
-                    arena_bounds(world.arena.segments()))
+                    arena_bounds(world.arena.segments()), scene_walls(world))
 
     def _setup(self, world: World, spaces_: tuple[spaces.Box, spaces.Box],
-               make_task: Callable[[], Task], steps: int, bounds: Bounds | None) -> None:
+               make_task: Callable[[], Task], steps: int, bounds: Bounds | None,
+               walls: np.ndarray | None = None) -> None:
         """What every multi-robot environment holds: the world, one agent per robot, the
         spaces (the same objects every call, as PettingZoo requires) and the scoring."""
         self.world = world
@@ -93,8 +94,9 @@ class EvosubParallelEnv(ParallelEnv):  # type: ignore[misc]
         self._obs_space, self._act_space = spaces_
         self.life = steps
         self.bounds = bounds
+        self.walls = walls
         self._make_task = make_task
-        self.score = MeetingScore(make_task, range(self.world.n_robots), 1, bounds)
+        self.score = MeetingScore(make_task, range(self.world.n_robots), 1, bounds, walls)
         self.agents: list[str] = []
         self.t = 0
         self._fitness = np.zeros(len(self.possible_agents))
@@ -122,7 +124,8 @@ class EvosubParallelEnv(ParallelEnv):  # type: ignore[misc]
         episode = seed if seed is not None else int(self._np_random.integers(2**63))
         world_seeds, _, _ = episode_streams([episode])
         obs = self.world.reset(world_seeds)
-        self.score = MeetingScore(self._make_task, range(self.world.n_robots), 1, self.bounds)
+        self.score = MeetingScore(self._make_task, range(self.world.n_robots), 1, self.bounds,
+                                  self.walls)
         self.score.start_trial(0, np.zeros(1, dtype=np.int64))
         if self.score.needs_poses:
             self.score.see_poses(self.world.poses())

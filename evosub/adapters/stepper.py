@@ -36,7 +36,7 @@ from evosub.worlds.engines import WorldSpec, make_world
 from evosub.worlds.episode import TrialPlan, episode_streams
 from evosub.worlds.protocol import Seed, World
 from evosub.worlds.scene import SceneSpec
-from evosub.worlds.tasks import Task, arena_bounds
+from evosub.worlds.tasks import Task, arena_bounds, scene_walls
 
 
 @dataclass(frozen=True, eq=False)
@@ -116,6 +116,8 @@ class SteppedEpisodes:
         )
         self.task: Task = spec.task.build(life=self.plan.steps)
         self.task.reset(batch, self.bounds)
+        if isinstance(spec.world, SceneSpec):
+            self.task.see_walls(scene_walls(spec.world))
         self.trial_lengths = np.asarray(self.plan.trial_steps, dtype=np.int64)
         self.trial = np.zeros(batch, dtype=np.int64)
         self.t = np.zeros(batch, dtype=np.int64)  # steps taken in the current trial

@@ -41,7 +41,7 @@ from evosub.spec.study import Study, StudyRun, study_runs, study_scenes
 from evosub.worlds.engines import make_world
 from evosub.worlds.episode import SignalActuators, play
 from evosub.worlds.scene import SceneSpec
-from evosub.worlds.tasks import arena_bounds
+from evosub.worlds.tasks import arena_bounds, scene_walls
 
 Prepare = Callable[..., Experiment]  # commands.runs.prepare_experiment
 Say = Callable[[str], None]
@@ -86,6 +86,7 @@ def play_champion(champion: RunChampion, scene: SceneSpec, engine: str
         install(controller, setup.gmap, champion.genes[None])
         task = setup.task.build(life=setup.plan.steps)
         task.reset(1, arena_bounds(scene.arena.segments()))
+        task.see_walls(scene_walls(scene))
         path: list[np.ndarray] = []
 
         def start(trial: int, side: np.ndarray) -> None:

@@ -33,7 +33,7 @@ from evosub.worlds.engines import make_world, world_batch
 from evosub.worlds.episode import Policy, SignalActuators, play
 from evosub.worlds.protocol import World
 from evosub.worlds.scene import SceneSpec
-from evosub.worlds.tasks import PhiTask, Task, arena_bounds
+from evosub.worlds.tasks import PhiTask, Task, arena_bounds, scene_walls
 
 if TYPE_CHECKING:
     from evosub.arbitration import Controller
@@ -98,6 +98,10 @@ class ChunkEvaluator:
         self._fast_of: Controller | None = None
         self._bounds = [
             arena_bounds(w.arena.segments()) if isinstance(w, SceneSpec) else None
+            for w in setup.training_worlds
+        ]
+        self._walls = [
+            scene_walls(w) if isinstance(w, SceneSpec) else None
             for w in setup.training_worlds
         ]
 
@@ -184,6 +188,9 @@ class ChunkEvaluator:
         install(ctl, self.setup.gmap, genes)
         task = self.task()
         task.reset(len(seeds), self._bounds[world])
+        walls = self._walls[world]
+        if walls is not None:
+            task.see_walls(walls)
         on_trial, on_step = meter.hooks(env, task.done) if meter is not None else (None, None)
         play(env, self.policy(ctl), seeds, self.setup.plan, epochs=epochs, task=task,
              on_trial=on_trial, on_step=on_step, after_step=after_step)

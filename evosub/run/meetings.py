@@ -26,7 +26,7 @@ from evosub.worlds.episode import TrialPlan
 from evosub.worlds.meeting import MeetingScore, play_meeting
 from evosub.worlds.protocol import Seed, World
 from evosub.worlds.scene import SceneSpec
-from evosub.worlds.tasks import arena_bounds
+from evosub.worlds.tasks import arena_bounds, scene_walls
 
 
 @dataclass(frozen=True, eq=False)
@@ -90,6 +90,7 @@ class MeetingEvaluator:
         self._world: World | None = None
         self._controllers: list[Controller] | None = None
         self._bounds = arena_bounds(setup.world.arena.segments())
+        self._walls = scene_walls(setup.world)
 
     def close(self) -> None:
         if self._world is not None:
@@ -117,7 +118,7 @@ class MeetingEvaluator:
         task = self.setup.roles[0].task
         steps = self.setup.plan.steps
         score = MeetingScore(lambda: task.build(life=steps), self.setup.robots, len(seeds),
-                             self._bounds)
+                             self._bounds, self._walls)
         play_meeting(world, list(zip(self.setup.robots, controllers)), seeds, self.setup.plan,
                      score, after_step=after_step, on_step=on_step)
         return score.fitness()

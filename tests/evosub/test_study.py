@@ -138,3 +138,24 @@ def test_an_unknown_backend_is_one_line_before_any_run(tmp_path: Path) -> None:
 def test_the_shipped_study_validates() -> None:
     result = _cli("validate", str(EXPERIMENTS / "coverage_study.yaml"))
     assert result.returncode == 0 and result.stdout.strip() == "ok (study)"
+
+
+def test_a_study_counting_the_sensed_cells_scores_its_champions_as_training_did(
+    tmp_path: Path,
+) -> None:
+    # coverage.reach > 0 needs the walls, which evolution's evaluator and the study's test
+    # both hand the task: a deterministic champion scores the same in both
+    text = _study(tmp_path, 1).read_text().replace(
+        'sets: ["', 'sets: ["task.params.reach=0.265", "')
+    path = tmp_path / "sensed.yaml"
+    path.write_text(text.replace("combined: [mean, worst]", "combined: [worst]"))
+    out = tmp_path / "sensed"
+    run_study(load_study(path), out, prepare_experiment, say=lambda _: None)
+    with (out / "table.csv").open() as f:
+        rows = {r["run"]: r for r in csv.DictReader(f)}
+    assert "reach: 0.265" in (out / "runs" / "a" / "spec.yaml").read_text()
+    for label in ("a", "d"):
+        best = max(m["best"] for m in _metrics(out / "runs" / label))
+        assert float(rows[label][label]) == pytest.approx(best, abs=1e-4)
+    worst = max(m["best"] for m in _metrics(out / "runs" / "worst"))
+    assert float(rows["worst"]["worst"]) == pytest.approx(worst, abs=1e-4)

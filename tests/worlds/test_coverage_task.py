@@ -93,3 +93,76 @@ def test_bad_parameters_and_an_unwalled_arena_are_task_errors() -> None:
     task = make_task("coverage", task_params("coverage", {}), life=5)
     with pytest.raises(TaskError, match="walled arena"):
         task.reset(1, (-np.inf, -np.inf, np.inf, np.inf))
+
+
+def _row(y: float) -> np.ndarray:
+    """A walk across the box along ``y`` in 5 cm steps, as ``(T, 1, 3)`` poses."""
+    x = np.linspace(-1.4, 1.4, 57)
+    return np.stack([x, np.full_like(x, y), np.zeros_like(x)], axis=1)[:, None, :]
+
+
+def _reach_task(reach: float, walls: list[list[float]]):
+    task = _task(reach=reach)
+    task.see_walls(np.array(walls, dtype=float).reshape(-1, 4))
+    return task
+
+
+def test_a_reach_counts_the_cells_a_disc_round_the_centre_overlaps() -> None:
+    # along the middle of the top row: the centre alone enters 10 cells; the body (6.5 cm)
+    # stays inside the row; the body and its 20 cm of IR reach 1.085 m, into the next row
+    for reach, cells in ((0.0, 10), (0.065, 10), (0.265, 20)):
+        task = _reach_task(reach, [])
+        _walk(task, _row(1.35))
+        assert task.fitness()[0] == pytest.approx(cells / 100), reach
+    # 3 cm above a row boundary the body overlaps both rows
+    task = _reach_task(0.065, [])
+    _walk(task, _row(1.23))
+    assert task.fitness()[0] == pytest.approx(0.20)
+
+
+def test_a_wall_hides_the_cells_behind_it_and_a_gap_shows_them() -> None:
+    # a wall on the boundary y = 0.9 between the second and third rows; the walk 10 cm
+    # above it reaches 0.735 m, into the third row, but may not see it
+    whole = [[-1.5, 0.9, 1.5, 0.9]]
+    task = _reach_task(0.265, whole)
+    _walk(task, _row(1.0))
+    assert task.fitness()[0] == pytest.approx(0.20)  # the rows at 1.2-1.5 and 0.9-1.2
+    open_ = _reach_task(0.265, [])
+    _walk(open_, _row(1.0))
+    assert open_.fitness()[0] == pytest.approx(0.30)
+    # a 0.6 m gap at x in [-0.3, 0.3] shows the two cells under it (and, aslant through the
+    # gap, at most one more either side)
+    gapped = _reach_task(0.265, [[-1.5, 0.9, -0.3, 0.9], [0.3, 0.9, 1.5, 0.9]])
+    _walk(gapped, _row(1.0))
+    seen = round(gapped.fitness()[0] * 100) - 20
+    assert 2 <= seen <= 4
+    visited = gapped._grid.visited[0].reshape(10, 10)  # rows by y, columns by x
+    assert visited[7, 4] and visited[7, 5]             # y 0.6-0.9, x -0.3-0.3
+    assert not visited[7, :3].any() and not visited[7, 7:].any()
+
+
+def test_a_reach_without_the_walls_is_an_error_not_a_silent_count() -> None:
+    task = _task(reach=0.265)
+    with pytest.raises(TaskError, match="needs the arena's walls"):
+        task.see_poses(np.zeros((1, 3)))
+    with pytest.raises(TaskError, match=r"reach: got -0.1"):
+        task_params("coverage", {"reach": -0.1})
+
+
+def test_obstacles_hide_what_is_behind_them_too() -> None:
+    from evosub.spec.scenes import load_scene
+    from evosub.worlds.tasks import scene_walls
+
+    scene, _, _ = load_scene("coverage_f")  # four pillars of 0.15 m and a 0.3 m block
+    walls = scene_walls(scene)
+    assert walls.shape == (4 + 4 * 16 + 4, 4)
+    # 7 cm below the pillar at (-0.6, 0.6): the two cells above the pillar's centre (y 0.6-0.9)
+    # are 0.22 m away, within reach, but behind the pillar; the four of the robot's own row
+    # and the row below are in sight
+    at = np.array([[-0.6, 0.6 - 0.15 - 0.07]])
+    seen, bare = CoverageGrid(BOX, 0.3, 1), CoverageGrid(BOX, 0.3, 1)
+    seen.visit(at, reach=0.265, walls=walls)
+    bare.visit(at, reach=0.265)
+    above = [7 * 10 + 2, 7 * 10 + 3]  # row y 0.6-0.9, columns x -0.9-(-0.6) and -0.6-(-0.3)
+    assert bare.visited[0, above].all() and not seen.visited[0, above].any()
+    assert seen.counts()[0] == bare.counts()[0] - 2 == 4

@@ -8,9 +8,10 @@ types and ranges — once, when the file is read.
 from __future__ import annotations
 
 import dataclasses
+import math
 import typing
 from collections.abc import Mapping
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -37,6 +38,9 @@ from evosub.worlds.tasks.phi import (
 from evosub.worlds.tasks.pursuit import PursuitTask
 from evosub.worlds.tasks.reward import RewardEndTask, RewardTimeTask
 
+if TYPE_CHECKING:
+    from evosub.worlds.scene import SceneSpec
+
 __all__ = [
     "TASKS",
     "BalanceTask",
@@ -58,6 +62,7 @@ __all__ = [
     "arena_bounds",
     "make_task",
     "phi_ceiling_without_recharge",
+    "scene_walls",
     "task_class",
     "task_params",
 ]
@@ -135,6 +140,28 @@ def make_task(name: str, params: Mapping[str, Any], life: int) -> Task:
         return cls(life=life, **params)
     except TypeError as exc:
         raise TaskError(f"task {name!r}: {exc}") from None
+
+
+def scene_walls(scene: SceneSpec) -> np.ndarray:
+    """What hides one part of a scene from another, as the ``(S, 4)`` segments
+    :meth:`Task.see_walls` takes: the arena's walls (centre lines) and every obstacle's
+    outline (a box's four sides, a cylinder's as a 16-gon round it)."""
+    out = [[*a, *b] for a, b in scene.arena.segments()]
+    for ob in scene.obstacles:
+        x, y = ob.position
+        if ob.shape == "box":
+            assert ob.size is not None
+            hx, hy = ob.size[0] / 2, ob.size[1] / 2
+            c, s = math.cos(ob.yaw), math.sin(ob.yaw)
+            corners = [(x + c * u - s * v, y + s * u + c * v)
+                       for u, v in ((-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy))]
+        else:
+            assert ob.radius is not None
+            r = ob.radius / math.cos(math.pi / 16)  # the 16-gon round the circle, not in it
+            corners = [(x + r * math.cos(a), y + r * math.sin(a))
+                       for a in np.arange(16) * (2 * math.pi / 16)]
+        out += [[*corners[i], *corners[(i + 1) % len(corners)]] for i in range(len(corners))]
+    return np.array(out, dtype=float).reshape(-1, 4)
 
 
 def arena_bounds(segments: list[tuple[tuple[float, float], tuple[float, float]]]) -> Bounds:

@@ -72,6 +72,12 @@ class Task:
     def reset(self, batch: int, bounds: Bounds | None = None) -> None:
         """Start a new episode for ``batch`` entries (``bounds``: the arena's)."""
 
+    def see_walls(self, walls: np.ndarray) -> None:
+        """The arena's walls ``(S, 4)`` (each ``x0, y0, x1, y1``, its centre line), given by a
+        runner that plays in a scene (``tasks.scene_walls``) before the first step and kept
+        over resets: a task that scores what the robot can see (the coverage task's
+        ``reach``) needs them."""
+
     def start_trial(self, trial: int, side: np.ndarray) -> None:
         """A trial starts; ``side`` ``(P,)`` is each entry's reward alternative during it."""
 
