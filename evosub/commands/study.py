@@ -118,6 +118,7 @@ def report(study: Study, out: Path, runs: list[StudyRun], scenes: list[SceneSpec
             continue
         champion = load_champion(run.folder)
         cell = champion.setup.task.params.get("cell", cell)
+        reach = float(champion.setup.task.params.get("reach", 0.0))
         generations = len(RunFolder(run.folder).read_metrics())
         curves[run.label] = RunFolder(run.folder).read_metrics()
         for engine in engines:
@@ -130,7 +131,8 @@ def report(study: Study, out: Path, runs: list[StudyRun], scenes: list[SceneSpec
                 written.append(worlds_png(
                     out / f"paths_{run.label}.png", scenes, labels, [p for _, p in scored],
                     scores, cell, title=f"{study.spec.name}: champion of run {run.label} "
-                    f"({engine}; mean {np.mean(scores):.0%}, worst {np.min(scores):.0%})"))
+                    f"({engine}; mean {np.mean(scores):.0%}, worst {np.min(scores):.0%})",
+                    reach=reach))
         say(f"tested the champion of {run.label} ({generations} generations)")
     if not rows:
         return written

@@ -14,7 +14,7 @@ from matplotlib.patches import Rectangle
 from evosub.plots.figure import plt, save_figure
 from evosub.plots.trajectory import draw_scene
 from evosub.worlds.scene import SceneSpec
-from evosub.worlds.tasks import arena_bounds
+from evosub.worlds.tasks import CoverageGrid, arena_bounds, scene_walls
 
 
 def _grid(n: int) -> tuple[int, int]:
@@ -22,15 +22,18 @@ def _grid(n: int) -> tuple[int, int]:
     return math.ceil(n / cols), cols
 
 
-def _cells(ax: plt.Axes, scene: SceneSpec, xy: np.ndarray, cell: float) -> None:
-    """Shade the grid cells the path entered (what the coverage task counts)."""
-    x0, y0, x1, y1 = arena_bounds(scene.arena.segments())
-    nx, ny = math.ceil(round((x1 - x0) / cell, 9)), math.ceil(round((y1 - y0) / cell, 9))
-    ij = np.floor((xy - [x0, y0]) / cell).astype(int)
-    ok = (ij[:, 0] >= 0) & (ij[:, 0] < nx) & (ij[:, 1] >= 0) & (ij[:, 1] < ny)
-    for i, j in {(int(a), int(b)) for a, b in ij[ok]}:
-        ax.add_patch(Rectangle((x0 + i * cell, y0 + j * cell), cell, cell, color="#bcd7ee",
-                               lw=0, zorder=0))
+def _cells(ax: plt.Axes, scene: SceneSpec, xy: np.ndarray, cell: float, reach: float) -> None:
+    """Shade the grid cells the path visited, as the coverage task counts them (its grid, its
+    ``reach`` and the scene's walls)."""
+    bounds = arena_bounds(scene.arena.segments())
+    grid = CoverageGrid(bounds, cell, 1)
+    walls = scene_walls(scene)
+    for point in xy:
+        grid.visit(point[None], reach=reach, walls=walls)
+    for k in np.flatnonzero(grid.visited[0]):
+        i, j = k % grid.nx, k // grid.nx
+        ax.add_patch(Rectangle((bounds[0] + i * cell, bounds[1] + j * cell), cell, cell,
+                               color="#bcd7ee", lw=0, zorder=0))
 
 
 def worlds_png(
@@ -41,9 +44,11 @@ def worlds_png(
     scores: Sequence[float] | None = None,
     cell: float | None = None,
     title: str = "",
+    reach: float = 0.0,
 ) -> Path:
     """The scenes side by side, each with its robot's start — and, given ``paths`` (``(T, 2)``
-    per scene), the path and (with ``cell``) the grid cells it entered, and its ``scores``."""
+    per scene), the path and (with ``cell``) the grid cells it visited (within ``reach``, as
+    the coverage task's), and its ``scores``."""
     rows, cols = _grid(len(scenes))
     fig, axes = plt.subplots(rows, cols, figsize=(3.2 * cols, 3.2 * rows), squeeze=False)
     for k, ax in enumerate(axes.flat):
@@ -53,7 +58,7 @@ def worlds_png(
         scene = scenes[k]
         xy = None if paths is None else paths[k]
         if xy is not None and cell is not None:
-            _cells(ax, scene, xy, cell)
+            _cells(ax, scene, xy, cell, reach)
         # walls to scale: a panel is about 3 inches across the arena's width
         x0, _, x1, _ = arena_bounds(scene.arena.segments())
         draw_scene(ax, scene, wall_points=scene.arena.wall_thickness / (x1 - x0) * 3.0 * 72)
