@@ -5,7 +5,7 @@ Slow: run by ``make reference``, never by ``make test``. ``evosub study
 experiments/coverage_study_sensed.yaml`` — 8 runs trained in one environment each, 3 trained in
 all eight (mean, worst, one at random per generation), 100 individuals × 250 generations each,
 on the kinematic engine, every champion then tested in all eight worlds in both engines and on
-12 held-out layouts: about 6,250 generations of one world; about 100 minutes on this machine.
+12 held-out layouts: about 6,250 generations of one world; 67 minutes on this machine (17 Dec).
 The study goes to ``$EVOSUB_REFERENCE_DIR/coverage_study_sensed`` (default ``runs/reference/``)
 and resumes from there, so an interrupted reference run continues where it stopped.
 
