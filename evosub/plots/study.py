@@ -26,11 +26,9 @@ def _cells(ax: plt.Axes, scene: SceneSpec, xy: np.ndarray, cell: float, reach: f
     """Shade the grid cells the path visited, as the coverage task counts them (its grid, its
     ``reach`` and the scene's walls)."""
     bounds = arena_bounds(scene.arena.segments())
-    grid = CoverageGrid(bounds, cell, 1)
-    walls = scene_walls(scene)
-    for point in xy:
-        grid.visit(point[None], reach=reach, walls=walls)
-    for k in np.flatnonzero(grid.visited[0]):
+    grid = CoverageGrid(bounds, cell, len(xy))  # one entry per point of the path, at once
+    grid.visit(xy, reach=reach, walls=scene_walls(scene))
+    for k in np.flatnonzero(grid.visited.any(axis=0)):
         i, j = k % grid.nx, k // grid.nx
         ax.add_patch(Rectangle((bounds[0] + i * cell, bounds[1] + j * cell), cell, cell,
                                color="#bcd7ee", lw=0, zorder=0))

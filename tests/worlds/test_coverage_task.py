@@ -166,3 +166,23 @@ def test_obstacles_hide_what_is_behind_them_too() -> None:
     above = [7 * 10 + 2, 7 * 10 + 3]  # row y 0.6-0.9, columns x -0.9-(-0.6) and -0.6-(-0.3)
     assert bare.visited[0, above].all() and not seen.visited[0, above].any()
     assert seen.counts()[0] == bare.counts()[0] - 2 == 4
+
+
+def test_a_box_outline_turns_with_its_yaw_in_degrees(tmp_path) -> None:
+    from evosub.spec.scenes import load_scene
+    from evosub.worlds.tasks import scene_walls
+
+    text = (
+        "name: turned\narena: {size: [3.0, 3.0], wall_thickness: 0.05}\n"
+        "control_dt: 0.1\nphysics_dt: 0.025\n"
+        "obstacles:\n  - {shape: box, position: [0.5, 0.0], size: [0.6, 0.1], yaw: 90}\n"
+        "robots:\n  - {model: type1, pose: [-1.0, -1.0, 0]}\n"
+    )
+    path = tmp_path / "turned.yaml"
+    path.write_text(text)
+    scene, _, _ = load_scene(path)
+    box = scene_walls(scene)[4:]  # after the arena's four sides
+    xs, ys = box[:, [0, 2]], box[:, [1, 3]]
+    # turned a quarter: 0.1 m across in x, 0.6 m along y
+    np.testing.assert_allclose([xs.min(), xs.max()], [0.45, 0.55], atol=1e-12)
+    np.testing.assert_allclose([ys.min(), ys.max()], [-0.3, 0.3], atol=1e-12)

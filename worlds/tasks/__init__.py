@@ -144,15 +144,17 @@ def make_task(name: str, params: Mapping[str, Any], life: int) -> Task:
 
 def scene_walls(scene: SceneSpec) -> np.ndarray:
     """What hides one part of a scene from another, as the ``(S, 4)`` segments
-    :meth:`Task.see_walls` takes: the arena's walls (centre lines) and every obstacle's
-    outline (a box's four sides, a cylinder's as a 16-gon round it)."""
+    :meth:`Task.see_walls` takes: the arena's walls (centre lines) and the outline of every
+    solid the engines build (``scene.solids``: the obstacles and a map's boxes; a box's four
+    sides, a cylinder's as a 16-gon round it)."""
     out = [[*a, *b] for a, b in scene.arena.segments()]
-    for ob in scene.obstacles:
+    for ob in scene.solids:
         x, y = ob.position
         if ob.shape == "box":
             assert ob.size is not None
             hx, hy = ob.size[0] / 2, ob.size[1] / 2
-            c, s = math.cos(ob.yaw), math.sin(ob.yaw)
+            yaw = math.radians(ob.yaw)  # scene files give degrees
+            c, s = math.cos(yaw), math.sin(yaw)
             corners = [(x + c * u - s * v, y + s * u + c * v)
                        for u, v in ((-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy))]
         else:

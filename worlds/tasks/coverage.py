@@ -102,9 +102,8 @@ class CoverageGrid:
             fresh = ~self.visited[rows, index]
             rows, k, index = rows[fresh], k[fresh], index[fresh]
             # aim at the cell's nearest point, a hair inside, so a wall on its edge hides it
-            cx, cy = ix[rows, k], iy[rows, k]
-            aim = np.clip(rel[rows], np.stack([cx, cy], axis=1) + 1e-6,
-                          np.stack([cx, cy], axis=1) + 1 - 1e-6)
+            corner = np.stack([ix[rows, k], iy[rows, k]], axis=1)
+            aim = np.clip(rel[rows], corner + 1e-6, corner + 1 - 1e-6)
             seen = ~_crosses(xy[rows], self.origin + aim * self.cell, walls)
             rows, index = rows[seen], index[seen]
         self.visited[rows, index] = True
