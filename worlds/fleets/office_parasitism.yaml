@@ -4,11 +4,15 @@ description: >
 map: ../maps/office.yaml
 control_dt: 1.0
 randomise: {position: 0.5, heading: 30}
+# Mixed starts (18 Dec): each red robot faces a green one 8 m along the same corridor, in
+# sight, so the interaction this task pays for can happen from the first generation. With
+# the teams at opposite ends of the floor (until 17 Dec) no 400-step trial had a meeting
+# (docs/results/r8/README.md). The paper does not give its start positions.
 teams:
   red:
-    robots: [[10.0, 2.25, 0], [35.0, 2.25, 0], [55.0, 2.25, 180], [80.0, 2.25, 180]]
+    robots: [[10.0, 2.25, 0], [80.0, 2.25, 180], [10.0, 49.75, 0], [80.0, 49.75, 180]]
   green:
-    robots: [[10.0, 49.75, 0], [35.0, 49.75, 180], [55.0, 49.75, 0], [80.0, 49.75, 180]]
+    robots: [[18.0, 2.25, 180], [72.0, 2.25, 0], [18.0, 49.75, 180], [72.0, 49.75, 0]]
 waypoints:
   - {team: green, position: [26.42, 23.1], radius: 1.0, needs: 1}
   - {team: green, position: [63.65, 49.75], radius: 1.0, needs: 1}
