@@ -1,15 +1,12 @@
 name: coverage_a
 description: >
-  The generality paper (fig. 1.a): a 3 x 3 m square with large open spaces, for the
+  The generality paper (fig. 1.a), large spaces: an open square with one block and no wall but
+  the outline (the paper: "the environment a. has no wall (except the outline walls)"), for the
   coverage task of the Type 1 robot, which always starts at the top left.
 arena:
   size: [3.0, 3.0]
   wall_height: 0.15
   wall_thickness: 0.05
-  walls:
-    - {from: [-0.5, 1.5], to: [-0.5, 0.3]}
-    - {from: [0.6, -1.5], to: [0.6, -0.2]}
-    - {from: [0.6, 0.6], to: [1.5, 0.6]}
 obstacles:
   - {shape: box, position: [-0.9, -0.8], size: [0.5, 0.5], height: 0.15}
 robots:
