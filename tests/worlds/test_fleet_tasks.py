@@ -122,3 +122,33 @@ def test_every_scenario_scene_loads_with_eight_robots(name):
     assert [t for t, _ in scene.robots] == ["red"] * 4 + ["green"] * 4
     if name.endswith("slower"):
         assert scene.top_speed("red") == 0.4 and scene.top_speed("green") == 0.5
+
+
+def test_a_hunted_robot_that_dies_pays_as_if_caught_for_the_rest_of_the_trial():
+    # one entry, four robots (red 0, 1; green 2, 3), a 10-step trial, nobody near anybody;
+    # red 1 and green 3 crash at step 4; then every robot is dead at step 6 and the runner
+    # stops the trial there (task.done), so the death term must not wait for steps to come
+    life = 10
+    obs = {"speed": np.zeros((1, 4, 1)), "opponent_robots": np.full((1, 4, 4), 24.0)}
+    team = np.array([[0, 0, 1, 1]])
+    none = np.zeros((1, 4), bool)
+    scores = {}
+    for name in ("fleet_predator_prey", "fleet_parasitism", "fleet_mutualism"):
+        task = make_task(name, task_params(name, {}), life=life)
+        task.reset(1, (0.0, 0.0, 20.0, 20.0))
+        for step in range(1, 7):
+            alive = np.array([[step < 6, step < 4, step < 6, step < 4]])
+            crashed = np.array([[step == 6, step == 4, step == 6, step == 4]])
+            task.step(obs, {}, {"alive": alive, "team": team, "reached": none,
+                                "completed": none, "collision": crashed})
+        assert task.done().all()
+        scores[name] = task.fitness()[0]
+    crash = 0.02
+    # the prey that died at step 4 pays the 6 steps left, the one that died at 6 the 4 left;
+    # predators pay only the crash
+    np.testing.assert_allclose(scores["fleet_predator_prey"],
+                               [-crash, -crash, -0.4 - crash, -0.6 - crash])
+    # hosts (red) pay half a point a step for the steps they were not there; parasites no more
+    np.testing.assert_allclose(scores["fleet_parasitism"],
+                               [-0.2 - crash, -0.3 - crash, -crash, -crash])
+    np.testing.assert_allclose(scores["fleet_mutualism"], [-crash] * 4)  # no hunted side

@@ -20,6 +20,12 @@ and nothing else does:
   all its visitors, so helping a teammate finish a complex goal pays);
 - ``near`` / ``apart``: per step alive with an opponent-team robot seen within ``distance`` m
   (by the robot's own opponent sensors: line of sight, 24 m) / with none seen that close;
+- ``dead``: the share of the trial left when the robot died, counted once at its death (so a
+  trial that ends early because every robot is dead counts it in full). Predator-prey and
+  parasitism weight it for the hunted side, at what being caught costs per step: otherwise
+  dying is the cheapest escape (a wreck is not sensed, so no predator is "near" it any more),
+  and in the first mixed-start predator-prey run three of the four prey champions crashed in
+  their first steps (docs/results/r8/README.md);
 - ``crash``: subtracted once per death by collision.
 
 Per-step terms are divided by ``life`` (the trial's steps), so they are shares of the trial in
@@ -41,7 +47,7 @@ import numpy as np
 from evosub.worlds.tasks.base import Bounds, Task, TaskError
 from evosub.worlds.tasks.coverage import CoverageGrid
 
-TERMS = ("speed", "explore", "visit", "complete", "near", "apart")
+TERMS = ("speed", "explore", "visit", "complete", "near", "apart", "dead")
 CRASH = 0.02
 """Every scenario's cost of a death by collision, on top of the income the death ends (the
 paper: "both involved robots would lose points"). It is small on purpose: in a 400-step trial
@@ -72,6 +78,8 @@ class FleetTask(Task):
     near_green: float = 0.0
     apart_red: float = 0.0
     apart_green: float = 0.0
+    dead_red: float = 0.0
+    dead_green: float = 0.0
     crash: float = 0.0
     distance: float = 2.0
     top_speed: float = 0.5
@@ -87,6 +95,7 @@ class FleetTask(Task):
         self._team = np.zeros((0, 0), dtype=np.int64)
         self._bounds: Bounds | None = None
         self._grid: CoverageGrid | None = None
+        self._steps = 0
 
     def weights(self, team: np.ndarray) -> dict[str, np.ndarray]:
         """Each term's weight for robots of ``team`` (0 red, 1 green), same shape."""
@@ -101,6 +110,7 @@ class FleetTask(Task):
         self._score = np.zeros((batch, 0))
         self._alive = np.ones((batch, 0), dtype=bool)
         self._bounds, self._grid = bounds, None
+        self._steps = 0
 
     def see_poses(self, poses: np.ndarray) -> None:
         """Every robot's pose ``(P, robots, 3)`` at the start and after every step: the cells
@@ -126,6 +136,8 @@ class FleetTask(Task):
         alive = np.asarray(events["alive"], dtype=bool)
         if self._score.shape != alive.shape:
             self._score = np.zeros(alive.shape)
+            self._alive = np.ones(alive.shape, dtype=bool)
+        self._steps += 1
         self._team = np.asarray(events["team"])
         w = self.weights(self._team)
         per_step = w["speed"] * obs["speed"][..., 0] / self.top_speed
@@ -134,6 +146,8 @@ class FleetTask(Task):
         self._score += np.where(alive, per_step, 0.0) / self.life
         self._score += w["visit"] * events["reached"] + w["complete"] * events["completed"]
         self._score -= self.crash * np.asarray(events["collision"], dtype=float)
+        died = self._alive & ~alive
+        self._score += np.where(died, w["dead"] * max(self.life - self._steps, 0) / self.life, 0.0)
         self._alive = alive
 
     def done(self) -> np.ndarray:
@@ -194,12 +208,15 @@ class PredatorPreyTask(FleetTask):
     ``distance``, and a quarter for new ground (a predator that waits in place for prey that
     start at the other end of the floor finds none). A prey forages — new ground pays it in
     full — and loses the share of the trial a predator is that close: it must keep moving and
-    keep away. (Paying a prey for being alive and apart, as before, paid hiding in place.)"""
+    keep away. (Paying a prey for being alive and apart, as before, paid hiding in place.) A
+    prey that dies is caught: it pays for the rest of the trial as if a predator were near
+    (``dead``), or crashing would be its cheapest escape."""
 
     explore_red: float = 0.25
     explore_green: float = 1.0
     near_red: float = 1.0
     near_green: float = -1.0
+    dead_green: float = -1.0
     crash: float = CRASH
 
 
@@ -220,11 +237,13 @@ class MutualismTask(FleetTask):
 class ParasitismTask(FleetTask):
     """Green parasites, red hosts: hosts seek their waypoints (and new ground, as in waypoint
     seeking) and pay for every step a parasite is near; parasites earn exactly those steps, and
-    a quarter for new ground, so that hosts are found."""
+    a quarter for new ground, so that hosts are found. A host that dies pays for the rest of
+    the trial what a parasite near it costs (``dead``), or crashing would shake one off."""
 
     explore_red: float = 0.25
     explore_green: float = 0.25
     visit_red: float = 1.0
     near_red: float = -0.5
     near_green: float = 1.0
+    dead_red: float = -0.5
     crash: float = CRASH
